@@ -1,0 +1,71 @@
+//! A state frame: what `rcsph-solve` writes every `output.frame_every` seconds for `rcsph-post`.
+//!
+//! A frame is self-contained (it carries material and tag per particle), so a post-processor can
+//! convert frames one at a time, in parallel, without holding a whole run in memory.
+
+use crate::tensor::Sym6;
+use serde::{Deserialize, Serialize};
+
+/// Bits of [`Frame::flags`].
+pub mod flag {
+    pub const CRACKED: u8 = 1;
+    pub const CRUSHED: u8 = 2;
+    pub const ERODED: u8 = 4;
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Frame {
+    pub time: f64,
+    pub step: u64,
+    pub position: Vec<[f64; 3]>,
+    pub velocity: Vec<[f64; 3]>,
+    /// Current minus initial position.
+    pub displacement: Vec<[f64; 3]>,
+    /// Cauchy stress (damaged), Pa.
+    pub stress: Vec<Sym6>,
+    /// Total strain integrated from the rate of deformation.
+    pub strain: Vec<Sym6>,
+    pub damage_tension: Vec<f64>,
+    pub damage_compression: Vec<f64>,
+    /// Equivalent (accumulated) plastic strain; zero for elastic materials.
+    pub plastic_strain: Vec<f64>,
+    /// [`flag`] bits.
+    pub flags: Vec<u8>,
+    pub material: Vec<u16>,
+    pub tag: Vec<u8>,
+    /// Names of the materials that `material` indexes.
+    pub material_names: Vec<String>,
+}
+
+impl Frame {
+    pub fn len(&self) -> usize {
+        self.position.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.position.is_empty()
+    }
+
+    /// Checks that every per-particle array has the same length; a decoded file that fails this
+    /// was written by a broken producer.
+    pub fn check_lengths(&self) -> Result<(), String> {
+        let n = self.len();
+        let lens = [
+            ("velocity", self.velocity.len()),
+            ("displacement", self.displacement.len()),
+            ("stress", self.stress.len()),
+            ("strain", self.strain.len()),
+            ("damage_tension", self.damage_tension.len()),
+            ("damage_compression", self.damage_compression.len()),
+            ("plastic_strain", self.plastic_strain.len()),
+            ("flags", self.flags.len()),
+            ("material", self.material.len()),
+            ("tag", self.tag.len()),
+        ];
+        for (name, l) in lens {
+            if l != n {
+                return Err(format!("array `{name}` has {l} entries for {n} particles"));
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,126 @@
+//! The particle set that `rcsph-prep` writes and `rcsph-solve` starts from.
+//!
+//! Structure of arrays: one vector per field, indexed by particle. The resolved scene travels
+//! inside, so the solver needs no other input file.
+
+use crate::scene::{MaterialSpec, Scene};
+use serde::{Deserialize, Serialize};
+
+/// What a particle is part of. Stored as `u8` in files and VTU arrays.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, PartialOrd, Ord)]
+#[repr(u8)]
+pub enum Tag {
+    /// Concrete or mortar of a beam.
+    Concrete = 0,
+    /// Longitudinal reinforcement.
+    MainBar = 1,
+    /// Shear links.
+    Stirrup = 2,
+    /// Velocity prescribed by a clamp region.
+    Clamped = 3,
+    /// A plain primitive body (box, cylinder, sphere, ring).
+    Body = 4,
+}
+
+impl Tag {
+    pub const ALL: [Tag; 5] = [Tag::Concrete, Tag::MainBar, Tag::Stirrup, Tag::Clamped, Tag::Body];
+    pub fn name(self) -> &'static str {
+        match self {
+            Tag::Concrete => "concrete",
+            Tag::MainBar => "main bar",
+            Tag::Stirrup => "stirrup",
+            Tag::Clamped => "clamped",
+            Tag::Body => "body",
+        }
+    }
+    pub fn from_u8(v: u8) -> Option<Tag> {
+        Tag::ALL.get(v as usize).copied()
+    }
+    /// Rebar particles get the average velocity (METHOD.md section 2).
+    pub fn is_rebar(self) -> bool {
+        matches!(self, Tag::MainBar | Tag::Stirrup)
+    }
+}
+
+/// A material as the solver instantiates it: a named scene material, with every stiffness,
+/// strength and density multiplied by `scale`.
+///
+/// `scale` is how a bar keeps its real `E A`, `fy A` and mass on a lattice whose particle area
+/// `dx^2` differs from the bar's area (METHOD.md section 5): prep sets
+/// `scale = A_bar / (n_section * dx^2)`. Wave speeds, hence the time step, are unchanged.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MaterialInstance {
+    /// Scene material name, e.g. `steel`.
+    pub name: String,
+    pub spec: MaterialSpec,
+    pub scale: f64,
+}
+
+impl MaterialInstance {
+    /// Name with the scale, e.g. `steel x1.327`, when scaled.
+    pub fn label(&self) -> String {
+        if self.scale == 1.0 {
+            self.name.clone()
+        } else {
+            format!("{} x{:.4}", self.name, self.scale)
+        }
+    }
+    pub fn density(&self) -> f64 {
+        self.spec.density() * self.scale
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ParticleSet {
+    /// The scene after prep resolved it (defaults filled, symmetry shorthand expanded into
+    /// `symmetry_planes`, beam supports and impactor placed).
+    pub scene: Scene,
+    pub materials: Vec<MaterialInstance>,
+    pub position: Vec<[f64; 3]>,
+    pub velocity: Vec<[f64; 3]>,
+    pub volume: Vec<f64>,
+    pub mass: Vec<f64>,
+    /// Index into `materials`.
+    pub material: Vec<u16>,
+    pub tag: Vec<Tag>,
+    /// Index into `scene.clamps` for clamped particles, [`NO_CLAMP`] otherwise.
+    pub clamp: Vec<u16>,
+}
+
+pub const NO_CLAMP: u16 = u16::MAX;
+
+impl ParticleSet {
+    pub fn len(&self) -> usize {
+        self.position.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.position.is_empty()
+    }
+    pub fn total_mass(&self) -> f64 {
+        self.mass.iter().sum()
+    }
+
+    /// Every per-particle array has the same length and every index is in range.
+    pub fn check(&self) -> Result<(), String> {
+        let n = self.len();
+        for (name, l) in [
+            ("velocity", self.velocity.len()),
+            ("volume", self.volume.len()),
+            ("mass", self.mass.len()),
+            ("material", self.material.len()),
+            ("tag", self.tag.len()),
+            ("clamp", self.clamp.len()),
+        ] {
+            if l != n {
+                return Err(format!("array `{name}` has {l} entries for {n} particles"));
+            }
+        }
+        if let Some(m) = self.material.iter().find(|&&m| m as usize >= self.materials.len()) {
+            return Err(format!("material index {m} out of range (0..{})", self.materials.len()));
+        }
+        if let Some(c) = self.clamp.iter().find(|&&c| c != NO_CLAMP && c as usize >= self.scene.clamps.len()) {
+            return Err(format!("clamp index {c} out of range (0..{})", self.scene.clamps.len()));
+        }
+        Ok(())
+    }
+}

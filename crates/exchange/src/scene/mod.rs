@@ -1,0 +1,530 @@
+//! The scene: everything a user says about a simulation, as read from TOML.
+//!
+//! Field names are the scene-file keys (`docs/scene.md` documents each with its default).
+//! Every struct denies unknown keys, so a typo is an error that names it, not a silent default.
+//! [`load`] reads files and applies `--set` overrides; [`validate`] checks values and geometry.
+
+pub mod load;
+pub mod validate;
+
+pub use load::{apply_overrides, parse_override, SceneError};
+
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub title: String,
+    #[serde(default)]
+    pub model: Model,
+    pub numerics: Numerics,
+    #[serde(default)]
+    pub output: Output,
+    /// Materials by name; bodies refer to them by that name.
+    pub materials: BTreeMap<String, MaterialSpec>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub beam: Option<Beam>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub bodies: Vec<Body>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub impactor: Option<Impactor>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub supports: Vec<Support>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub clamps: Vec<Clamp>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub symmetry_planes: Vec<SymmetryPlane>,
+}
+
+// ---------------------------------------------------------------- [model]
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Symmetry {
+    #[default]
+    None,
+    /// Keep x >= 0 (plane x = 0).
+    Half,
+    /// Keep x >= 0 and y >= 0.
+    Quarter,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum TensionDamage {
+    Off,
+    /// `phi_t = phi_x phi_y phi_z` scales the whole stress (METHOD.md default).
+    #[default]
+    Scalar,
+    /// Each principal tensile stress scaled by its own `phi_i^2`.
+    Orthotropic,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum ErosionStrain {
+    /// Strain increment of one step (METHOD.md default reading).
+    #[default]
+    Increment,
+    /// Total strain.
+    Total,
+}
+
+/// Physics switches. Each costs nothing when off.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Model {
+    /// Beam shorthand for symmetry planes: `none`, `half` (x = 0), `quarter` (x = 0 and y = 0).
+    pub symmetry: Symmetry,
+    /// Plane cap on the Drucker-Prager cone.
+    pub cap: bool,
+    pub compression_damage: bool,
+    pub tension_damage: TensionDamage,
+    /// XSPH average velocity for rebar particles (paper Eq. 22).
+    pub average_velocity: bool,
+    /// Its constant psi.
+    pub psi: f64,
+    pub erosion: bool,
+    pub erosion_strain: ErosionStrain,
+    /// `(eps_eff)_lim` of Eq. 23.
+    pub erosion_limit: f64,
+    /// Smoothing-length factor of an eroded particle.
+    pub erosion_h_factor: f64,
+    /// Monaghan's artificial stress (Gray et al. 2001).
+    pub artificial_stress: bool,
+    pub artificial_stress_epsilon: f64,
+    pub artificial_stress_n: f64,
+}
+
+impl Default for Model {
+    fn default() -> Self {
+        Self {
+            symmetry: Symmetry::None,
+            cap: true,
+            compression_damage: true,
+            tension_damage: TensionDamage::Scalar,
+            average_velocity: true,
+            psi: 0.3,
+            erosion: false,
+            erosion_strain: ErosionStrain::Increment,
+            erosion_limit: 100e-6,
+            erosion_h_factor: 0.5,
+            artificial_stress: false,
+            artificial_stress_epsilon: 0.3,
+            artificial_stress_n: 4.0,
+        }
+    }
+}
+
+// ---------------------------------------------------------------- [numerics]
+
+fn d_eta() -> f64 {
+    1.3
+}
+fn d_cfl() -> f64 {
+    0.3
+}
+fn d_end() -> f64 {
+    0.05
+}
+fn d_one() -> f64 {
+    1.0
+}
+fn d_gravity() -> [f64; 3] {
+    [0.0, 0.0, -9.81]
+}
+fn d_max_err() -> f64 {
+    0.2
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Numerics {
+    /// Lattice spacing (m). Required.
+    pub dx: f64,
+    /// Smoothing length over dx.
+    #[serde(default = "d_eta")]
+    pub eta: f64,
+    /// Courant number C of `dt = C min h/(c + |v|)`.
+    #[serde(default = "d_cfl")]
+    pub cfl: f64,
+    /// Simulated time (s).
+    #[serde(default = "d_end")]
+    pub end_time: f64,
+    /// Monaghan artificial viscosity, linear term.
+    #[serde(default = "d_one")]
+    pub viscosity_alpha: f64,
+    /// Monaghan artificial viscosity, quadratic term.
+    #[serde(default = "d_one")]
+    pub viscosity_beta: f64,
+    #[serde(default = "d_gravity")]
+    pub gravity: [f64; 3],
+    /// Stop when the energy balance error exceeds this fraction of the input energy.
+    #[serde(default = "d_max_err")]
+    pub max_energy_error: f64,
+    /// Contact stiffness factor kappa (METHOD.md section 7).
+    #[serde(default = "d_one")]
+    pub contact_kappa: f64,
+}
+
+// ---------------------------------------------------------------- [output]
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Output {
+    /// Interval between rows of history.csv (s); 0 writes every step.
+    pub history_every: f64,
+    /// Interval between state frames (s).
+    pub frame_every: f64,
+    /// Interval between checkpoints (s).
+    pub checkpoint_every: f64,
+}
+
+impl Default for Output {
+    fn default() -> Self {
+        Self { history_every: 1e-5, frame_every: 1e-3, checkpoint_every: 5e-3 }
+    }
+}
+
+// ---------------------------------------------------------------- [materials.NAME]
+
+fn d_gf() -> f64 {
+    50.0
+}
+fn d_zero() -> f64 {
+    0.0
+}
+fn d_cap_factor() -> f64 {
+    2.5
+}
+fn d_cap_initial() -> f64 {
+    1.25
+}
+
+/// A material by its model. `model = "elastic" | "dppc" | "von_mises"`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "model", rename_all = "snake_case")]
+pub enum MaterialSpec {
+    Elastic(ElasticSpec),
+    Dppc(DppcSpec),
+    VonMises(VonMisesSpec),
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ElasticSpec {
+    pub density: f64,
+    pub youngs_modulus: f64,
+    pub poisson_ratio: f64,
+}
+
+/// Drucker-Prager cone with a plane cap, damage in tension and compression (METHOD.md 4).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DppcSpec {
+    pub density: f64,
+    pub youngs_modulus: f64,
+    pub poisson_ratio: f64,
+    /// Uniaxial compressive strength sc (positive, Pa).
+    pub compressive_strength: f64,
+    /// Uniaxial tensile strength st (positive, Pa).
+    pub tensile_strength: f64,
+    /// Fracture energy G_f (N/m) of the crack band.
+    #[serde(default = "d_gf")]
+    pub fracture_energy: f64,
+    /// Linear hardening modulus of the cone (Pa); 0 is perfectly plastic.
+    #[serde(default = "d_zero")]
+    pub hardening_modulus: f64,
+    /// Cap asymptote h' over sc.
+    #[serde(default = "d_cap_factor")]
+    pub cap_factor: f64,
+    /// Initial cap position -I1^pc(0) over sc (Eq. 9a as printed gives cap_factor / 2).
+    #[serde(default = "d_cap_initial")]
+    pub cap_initial: f64,
+}
+
+/// von Mises plasticity, linear isotropic hardening (METHOD.md 5).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VonMisesSpec {
+    pub density: f64,
+    pub youngs_modulus: f64,
+    pub poisson_ratio: f64,
+    pub yield_stress: f64,
+    /// Hardening modulus H_s (Pa); default E/100.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hardening_modulus: Option<f64>,
+}
+
+impl MaterialSpec {
+    pub fn density(&self) -> f64 {
+        match self {
+            MaterialSpec::Elastic(m) => m.density,
+            MaterialSpec::Dppc(m) => m.density,
+            MaterialSpec::VonMises(m) => m.density,
+        }
+    }
+    pub fn youngs_modulus(&self) -> f64 {
+        match self {
+            MaterialSpec::Elastic(m) => m.youngs_modulus,
+            MaterialSpec::Dppc(m) => m.youngs_modulus,
+            MaterialSpec::VonMises(m) => m.youngs_modulus,
+        }
+    }
+    pub fn poisson_ratio(&self) -> f64 {
+        match self {
+            MaterialSpec::Elastic(m) => m.poisson_ratio,
+            MaterialSpec::Dppc(m) => m.poisson_ratio,
+            MaterialSpec::VonMises(m) => m.poisson_ratio,
+        }
+    }
+    /// P-wave modulus `K + 4G/3 = E(1-nu)/((1+nu)(1-2nu))`.
+    pub fn p_wave_modulus(&self) -> f64 {
+        let (e, nu) = (self.youngs_modulus(), self.poisson_ratio());
+        e * (1.0 - nu) / ((1.0 + nu) * (1.0 - 2.0 * nu))
+    }
+    /// Yield (or tensile) strength used for the bar capacity report; None for elastic.
+    pub fn yield_strength(&self) -> Option<f64> {
+        match self {
+            MaterialSpec::Elastic(_) => None,
+            MaterialSpec::Dppc(m) => Some(m.tensile_strength),
+            MaterialSpec::VonMises(m) => Some(m.yield_stress),
+        }
+    }
+    pub fn model_name(&self) -> &'static str {
+        match self {
+            MaterialSpec::Elastic(_) => "elastic",
+            MaterialSpec::Dppc(_) => "dppc",
+            MaterialSpec::VonMises(_) => "von_mises",
+        }
+    }
+}
+
+// ---------------------------------------------------------------- [beam]
+
+/// An RC beam specimen. Axes (METHOD.md 0): x along the span with x = 0 at mid-span, y across
+/// the width with y = 0 at mid-width, z up with z = 0 at the soffit.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Beam {
+    /// Total length (m).
+    pub length: f64,
+    /// Clear span between supports (m).
+    pub span: f64,
+    pub width: f64,
+    pub depth: f64,
+    /// Material name of the concrete.
+    pub material: String,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub bars: Vec<Bar>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stirrups: Option<Stirrups>,
+}
+
+/// A straight longitudinal bar along the whole beam length.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Bar {
+    pub diameter: f64,
+    /// Axis position across the width (m, y = 0 mid-width).
+    pub y: f64,
+    /// Axis height above the soffit (m).
+    pub z: f64,
+    pub material: String,
+}
+
+/// Closed rectangular links in y-z planes, at `spacing` from mid-span outwards.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Stirrups {
+    pub diameter: f64,
+    pub spacing: f64,
+    /// Clear cover from each face to the link's outer surface (m).
+    pub cover: f64,
+    /// Links are placed for |x| <= extent (m); default span / 2.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub extent: Option<f64>,
+    pub material: String,
+}
+
+// ---------------------------------------------------------------- [[bodies]]
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Axis {
+    X,
+    Y,
+    #[default]
+    Z,
+}
+
+impl Axis {
+    pub fn index(self) -> usize {
+        match self {
+            Axis::X => 0,
+            Axis::Y => 1,
+            Axis::Z => 2,
+        }
+    }
+}
+
+/// A plain primitive filled with lattice particles.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Body {
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub name: String,
+    pub material: String,
+    pub shape: Shape,
+    /// Uniform initial velocity (m/s).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity: Option<[f64; 3]>,
+    /// Initial velocity as expressions of x, y, z (evaluated by prep).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity_expr: Option<VelocityExpr>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Shape {
+    /// Axis-aligned box.
+    Box { min: [f64; 3], max: [f64; 3] },
+    /// Circular cylinder; `centre` is the centre of its axis.
+    Cylinder { centre: [f64; 3], radius: f64, length: f64, #[serde(default)] axis: Axis },
+    Sphere { centre: [f64; 3], radius: f64 },
+    /// Annulus of `inner_radius..outer_radius` and `thickness` along `axis`.
+    Ring { centre: [f64; 3], inner_radius: f64, outer_radius: f64, thickness: f64, #[serde(default)] axis: Axis },
+}
+
+/// Component expressions in x, y, z; a missing component is 0.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct VelocityExpr {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub x: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub y: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub z: Option<String>,
+}
+
+// ---------------------------------------------------------------- rigid bodies
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum ImpactorShape {
+    /// Flat rectangular face `size` = [x extent, y extent].
+    Flat,
+    /// Cylinder with its axis along y (`radius`, `size[1]` its length).
+    #[default]
+    Cylinder,
+    /// Sphere of `radius`.
+    Sphere,
+}
+
+fn d_imp_radius() -> f64 {
+    0.05
+}
+fn d_imp_size() -> [f64; 2] {
+    [0.1, 1.0]
+}
+
+/// The rigid impactor. It moves along -z; its lowest point starts at `position`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Impactor {
+    /// Mass (kg).
+    pub mass: f64,
+    /// Downward speed at first contact (m/s, positive down).
+    pub velocity: f64,
+    #[serde(default)]
+    pub shape: ImpactorShape,
+    /// Radius of a cylinder or sphere (m).
+    #[serde(default = "d_imp_radius")]
+    pub radius: f64,
+    /// Flat face [x, y] extent, or [-, length] of a cylinder (m).
+    #[serde(default = "d_imp_size")]
+    pub size: [f64; 2],
+    /// Lowest point at the start (m); for a beam, default the top face at mid-span.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub position: Option<[f64; 3]>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Uplift {
+    /// A roller: pushes up only.
+    #[default]
+    Free,
+    /// Also pulls down (hold-down against rebound).
+    Prevented,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum SupportShape {
+    /// Cylinder with its axis along y; its top at `position`.
+    #[default]
+    Cylinder,
+    /// Half-space z <= position.z (a rigid floor or wall).
+    Flat,
+}
+
+fn d_sup_radius() -> f64 {
+    0.025
+}
+
+/// A fixed rigid support. Its highest point is at `position`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Support {
+    pub position: [f64; 3],
+    #[serde(default)]
+    pub shape: SupportShape,
+    #[serde(default = "d_sup_radius")]
+    pub radius: f64,
+    #[serde(default)]
+    pub uplift: Uplift,
+}
+
+/// Particles inside the box get the prescribed velocity for the whole run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Clamp {
+    pub min: [f64; 3],
+    pub max: [f64; 3],
+    #[serde(default)]
+    pub velocity: [f64; 3],
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Side {
+    #[default]
+    Positive,
+    Negative,
+}
+
+/// A mirror plane `x[axis] = at`; the model keeps the `keep` side.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SymmetryPlane {
+    pub axis: Axis,
+    #[serde(default)]
+    pub at: f64,
+    #[serde(default)]
+    pub keep: Side,
+}
+
+impl SymmetryPlane {
+    /// True when `p` lies on the kept side (the plane itself included).
+    pub fn keeps(&self, p: &[f64; 3]) -> bool {
+        let d = p[self.axis.index()] - self.at;
+        match self.keep {
+            Side::Positive => d >= 0.0,
+            Side::Negative => d <= 0.0,
+        }
+    }
+}

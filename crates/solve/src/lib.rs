@@ -1,0 +1,5 @@
+//! rcsph-solve: explicit updated-Lagrangian SPH for reinforced-concrete beams under impact.
+//!
+//! The folders mirror the physics: `materials` (constitutive models behind one trait).
+
+pub mod materials;
