@@ -69,3 +69,23 @@ impl Frame {
         Ok(())
     }
 }
+
+/// The layout of a run directory, shared by the solver (writer) and post (reader).
+pub mod rundir {
+    use std::path::{Path, PathBuf};
+
+    pub const HISTORY: &str = "history.csv";
+    pub const SUMMARY: &str = "summary.json";
+    pub const FRAMES: &str = "frames";
+    pub const CHECKPOINTS: &str = "checkpoints";
+    pub const VTK: &str = "vtk";
+
+    /// `RUN/frames/frame_000042.bin`: frames are numbered from 0 in time order.
+    pub fn frame_path(run: &Path, index: usize) -> PathBuf {
+        run.join(FRAMES).join(format!("frame_{index:06}.bin"))
+    }
+    /// `RUN/checkpoints/ckpt_000012345.bin`, named by step so that lexical order is time order.
+    pub fn checkpoint_path(run: &Path, step: u64) -> PathBuf {
+        run.join(CHECKPOINTS).join(format!("ckpt_{step:09}.bin"))
+    }
+}
