@@ -1,0 +1,136 @@
+//! Helpers for the end-to-end tests: find the built tools, run them as a user would, read
+//! what they wrote.
+//!
+//! The tools are the workspace's release binaries; `make test` (`cargo test --workspace
+//! --release`) builds them before any test runs.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// The repository root.
+pub fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .unwrap()
+        .to_path_buf()
+}
+
+/// Path of a built tool next to the running test executable (`target/<profile>/NAME`).
+pub fn tool(name: &str) -> PathBuf {
+    let exe = std::env::current_exe().expect("test executable path");
+    let dir = exe
+        .parent()
+        .and_then(Path::parent)
+        .expect("target/<profile>");
+    let p = dir.join(name);
+    assert!(
+        p.exists(),
+        "{} not built: run the tests with `make test` (cargo test --workspace --release)",
+        p.display()
+    );
+    p
+}
+
+/// Runs a tool and returns its output; panics with stderr when `expect_ok` and it fails.
+pub fn run(name: &str, args: &[&str]) -> Output {
+    Command::new(tool(name))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .expect("spawn tool")
+}
+
+pub fn run_ok(name: &str, args: &[&str]) -> Output {
+    let out = run(name, args);
+    assert!(
+        out.status.success(),
+        "{name} {args:?} failed with {:?}\nstderr:\n{}",
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+/// history.csv as (header, rows of numbers).
+pub fn read_history(run_dir: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(run_dir.join("history.csv")).expect("history.csv");
+    let mut lines = text.lines();
+    let header: Vec<String> = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(str::to_string)
+        .collect();
+    let rows = lines
+        .filter(|l| !l.is_empty())
+        .map(|l| l.split(',').map(|v| v.parse::<f64>().unwrap()).collect())
+        .collect();
+    (header, rows)
+}
+
+/// One column of history.csv by name.
+pub fn column(run_dir: &Path, name: &str) -> Vec<f64> {
+    let (header, rows) = read_history(run_dir);
+    let k = header
+        .iter()
+        .position(|h| h == name)
+        .unwrap_or_else(|| panic!("no column {name} in {header:?}"));
+    rows.iter().map(|r| r[k]).collect()
+}
+
+/// The energy-balance SDOF estimates of ../shared/refdata D3 for a simply supported RC beam
+/// struck at mid-span, from the scene's section, bars and materials.
+#[derive(Debug, Clone, Copy)]
+pub struct EnergyBalance {
+    /// Static flexural capacity P_us = 4 M_u / L (N).
+    pub p_us: f64,
+    /// Elastic stiffness 48 E I / L^3 of the gross section (N/m).
+    pub k: f64,
+    /// Rigid-plastic peak deflection E_t / P_us with m_e = m_b/3 (m).
+    pub rigid_plastic: f64,
+    /// Elastic peak deflection sqrt(2 E_t / k) with m_e = m_b/2 (m).
+    pub elastic: f64,
+    /// Elastic-perfectly-plastic peak E_t/P_us + delta_y/2 (m).
+    pub elastic_plastic: f64,
+}
+
+pub fn energy_balance(scene: &rcsph_exchange::Scene) -> EnergyBalance {
+    use rcsph_exchange::scene::MaterialSpec;
+    let beam = scene.beam.as_ref().expect("a beam scene");
+    let imp = scene.impactor.as_ref().expect("an impactor");
+    let concrete = &scene.materials[&beam.material];
+    let fc = match concrete {
+        MaterialSpec::Dppc(c) => c.compressive_strength,
+        _ => panic!("concrete must be dppc"),
+    };
+    // Tension steel: the bars below mid-depth.
+    let (mut a_s, mut a_s_fy, mut a_s_fy_d) = (0.0, 0.0, 0.0);
+    for bar in beam.bars.iter().filter(|b| b.z < beam.depth / 2.0) {
+        let a = std::f64::consts::PI * bar.diameter.powi(2) / 4.0;
+        let fy = scene.materials[&bar.material].yield_strength().unwrap();
+        a_s += a;
+        a_s_fy += a * fy;
+        a_s_fy_d += a * fy * (beam.depth - bar.z);
+    }
+    let d = a_s_fy_d / a_s_fy;
+    let a_block = a_s_fy / (0.85 * fc * beam.width);
+    let m_u = a_s_fy * (d - a_block / 2.0);
+    let _ = a_s;
+    let l = beam.span;
+    let p_us = 4.0 * m_u / l;
+    let ei = concrete.youngs_modulus() * beam.width * beam.depth.powi(3) / 12.0;
+    let k = 48.0 * ei / l.powi(3);
+    let m_b = concrete.density() * beam.width * beam.depth * l;
+    let e_in = 0.5 * imp.mass * imp.velocity.powi(2);
+    let e_t = |m_e: f64| e_in * imp.mass / (imp.mass + m_e);
+    let rigid_plastic = e_t(m_b / 3.0) / p_us;
+    let elastic = (2.0 * e_t(m_b / 2.0) / k).sqrt();
+    let elastic_plastic = rigid_plastic + p_us / k / 2.0;
+    EnergyBalance {
+        p_us,
+        k,
+        rigid_plastic,
+        elastic,
+        elastic_plastic,
+    }
+}
