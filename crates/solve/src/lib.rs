@@ -2,4 +2,5 @@
 //!
 //! The folders mirror the physics: `materials` (constitutive models behind one trait).
 
+pub mod material_point;
 pub mod materials;

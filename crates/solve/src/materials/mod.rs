@@ -6,11 +6,13 @@
 //! lives in a per-particle slice of `history_len()` numbers that the model alone reads and writes;
 //! a model that needs none (elastic) stores none.
 
+pub mod dppc;
 pub mod elastic;
+pub mod von_mises;
 
+use nalgebra::Matrix3;
 use rcsph_exchange::tensor::Sym6;
 use rcsph_exchange::{scene::Model, MaterialInstance};
-use nalgebra::Matrix3;
 
 /// The deformation of one material point over one step.
 #[derive(Debug, Clone, Copy)]
@@ -55,6 +57,11 @@ pub trait Material: Send + Sync + std::fmt::Debug {
     fn report(&self, _history: &[f64]) -> PointReport {
         PointReport::default()
     }
+    /// Volumetric plastic strain `tr(eps^p)` where the model tracks it (the capped concrete),
+    /// else 0. Output only (the material-point CSV).
+    fn volumetric_plastic_strain(&self, _history: &[f64]) -> f64 {
+        0.0
+    }
 }
 
 /// Jaumann co-rotation of a symmetric tensor: `t + W t - t W` for the spin increment `W dt`.
@@ -72,7 +79,10 @@ pub fn rotate(t: &Sym6, spin: &Matrix3<f64>) -> Sym6 {
 
 /// Lame constants `(lambda, mu)` from E and nu.
 pub fn lame(e: f64, nu: f64) -> (f64, f64) {
-    (e * nu / ((1.0 + nu) * (1.0 - 2.0 * nu)), e / (2.0 * (1.0 + nu)))
+    (
+        e * nu / ((1.0 + nu) * (1.0 - 2.0 * nu)),
+        e / (2.0 * (1.0 + nu)),
+    )
 }
 
 /// Isotropic elastic stress increment `lambda tr(de) I + 2 mu de`.
@@ -88,14 +98,165 @@ pub fn hooke(lambda: f64, mu: f64, de: &Sym6) -> Sym6 {
     ]
 }
 
-/// Builds the model for one material instance (its `scale` multiplies stiffness, strength and
-/// density) under the scene's `[model]` switches.
-pub fn build(instance: &MaterialInstance, _switches: &Model) -> Box<dyn Material> {
+/// Elastic strain `C^-1 : sigma` of a stress under isotropic elasticity.
+pub fn compliance(lambda: f64, mu: f64, sigma: &Sym6) -> Sym6 {
+    let tr = sigma[0] + sigma[1] + sigma[2];
+    let vol = lambda / (3.0 * lambda + 2.0 * mu) * tr;
+    let c = 0.5 / mu;
+    [
+        c * (sigma[0] - vol),
+        c * (sigma[1] - vol),
+        c * (sigma[2] - vol),
+        c * sigma[3],
+        c * sigma[4],
+        c * sigma[5],
+    ]
+}
+
+/// Energy dissipated over one inelastic step, per unit volume: the stress work of the step
+/// (trapezoidal rule, `(sigma_0 + sigma_1)/2 : deps`) minus the change of the recoverable
+/// energy `psi = sigma : eps_e / 2`. `start` is the co-rotated stress at the start of the step
+/// and `start_elastic`, `end_elastic` the elastic strains whose work is recoverable. This is the
+/// reading under which "stress work = stored + dissipated" holds step by step for a solver that
+/// integrates the stress power with the trapezoidal rule, whatever the model (plasticity,
+/// damage, crushing).
+pub fn dissipation(
+    start: &Sym6,
+    start_elastic: &Sym6,
+    end: &Sym6,
+    end_elastic: &Sym6,
+    deps: &Sym6,
+) -> f64 {
+    use rcsph_exchange::tensor::ddot;
+    let mid = [
+        0.5 * (start[0] + end[0]),
+        0.5 * (start[1] + end[1]),
+        0.5 * (start[2] + end[2]),
+        0.5 * (start[3] + end[3]),
+        0.5 * (start[4] + end[4]),
+        0.5 * (start[5] + end[5]),
+    ];
+    ddot(&mid, deps) - 0.5 * (ddot(end, end_elastic) - ddot(start, start_elastic))
+}
+
+/// A material parameter outside its valid range.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("key `{key}` = {value}: {expected}")]
+pub struct ParameterError {
+    pub key: &'static str,
+    pub value: f64,
+    pub expected: &'static str,
+}
+
+/// Checks the parameters of a material spec that [`build`] relies on (positive moduli and
+/// strengths, `0 <= nu < 0.5`, `st < sc`, `cap_initial < cap_factor`). The key is relative to the
+/// material's table.
+pub fn check(spec: &rcsph_exchange::scene::MaterialSpec) -> Result<(), ParameterError> {
+    use rcsph_exchange::scene::MaterialSpec;
+    let positive = |key: &'static str, v: f64| {
+        if v.is_finite() && v > 0.0 {
+            Ok(())
+        } else {
+            Err(ParameterError {
+                key,
+                value: v,
+                expected: "expected a finite number > 0",
+            })
+        }
+    };
+    let non_negative = |key: &'static str, v: f64| {
+        if v.is_finite() && v >= 0.0 {
+            Ok(())
+        } else {
+            Err(ParameterError {
+                key,
+                value: v,
+                expected: "expected a finite number >= 0",
+            })
+        }
+    };
+    positive("density", spec.density())?;
+    positive("youngs_modulus", spec.youngs_modulus())?;
+    let nu = spec.poisson_ratio();
+    if !(nu.is_finite() && (0.0..0.5).contains(&nu)) {
+        return Err(ParameterError {
+            key: "poisson_ratio",
+            value: nu,
+            expected: "expected 0 <= nu < 0.5",
+        });
+    }
+    match spec {
+        MaterialSpec::Elastic(_) => {}
+        MaterialSpec::VonMises(m) => {
+            positive("yield_stress", m.yield_stress)?;
+            if let Some(h) = m.hardening_modulus {
+                non_negative("hardening_modulus", h)?;
+            }
+        }
+        MaterialSpec::Dppc(m) => {
+            positive("compressive_strength", m.compressive_strength)?;
+            positive("tensile_strength", m.tensile_strength)?;
+            if m.tensile_strength >= m.compressive_strength {
+                return Err(ParameterError {
+                    key: "tensile_strength",
+                    value: m.tensile_strength,
+                    expected: "expected less than compressive_strength (the cone needs alpha > 0)",
+                });
+            }
+            positive("fracture_energy", m.fracture_energy)?;
+            non_negative("hardening_modulus", m.hardening_modulus)?;
+            positive("cap_initial", m.cap_initial)?;
+            positive("cap_factor", m.cap_factor)?;
+            if m.cap_initial >= m.cap_factor {
+                return Err(ParameterError {
+                    key: "cap_initial",
+                    value: m.cap_initial,
+                    expected: "expected less than cap_factor (the cap must harden outwards)",
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Builds the model for one material instance under the scene's `[model]` switches.
+///
+/// `scale` multiplies every quantity with the units of stress (E, strengths, hardening moduli),
+/// the density and the fracture energy, and leaves nu alone. Every stress-strain curve is then
+/// the unscaled one with its stress axis stretched by `scale`: the strains at the tensile peak
+/// `st/E`, at the end of softening `2 G_f/(st dx)` and of crushing `(E/sc)/10000` are unchanged,
+/// and so are the wave speeds. The spec is assumed to pass [`check`].
+pub fn build(instance: &MaterialInstance, switches: &Model) -> Box<dyn Material> {
     use rcsph_exchange::scene::MaterialSpec;
     let s = instance.scale;
     match &instance.spec {
-        MaterialSpec::Elastic(m) => Box::new(elastic::Elastic::new(m.density * s, m.youngs_modulus * s, m.poisson_ratio)),
-        // Concrete and steel arrive with issue 4; until then they run elastic.
-        other => Box::new(elastic::Elastic::new(other.density() * s, other.youngs_modulus() * s, other.poisson_ratio())),
+        MaterialSpec::Elastic(m) => Box::new(elastic::Elastic::new(
+            m.density * s,
+            m.youngs_modulus * s,
+            m.poisson_ratio,
+        )),
+        MaterialSpec::VonMises(m) => {
+            Box::new(von_mises::VonMises::new(&von_mises::VonMisesParams {
+                density: m.density * s,
+                youngs_modulus: m.youngs_modulus * s,
+                poisson_ratio: m.poisson_ratio,
+                yield_stress: m.yield_stress * s,
+                hardening_modulus: m.hardening_modulus.unwrap_or(m.youngs_modulus / 100.0) * s,
+            }))
+        }
+        MaterialSpec::Dppc(m) => Box::new(dppc::Dppc::new(
+            &dppc::DppcParams {
+                density: m.density * s,
+                youngs_modulus: m.youngs_modulus * s,
+                poisson_ratio: m.poisson_ratio,
+                compressive_strength: m.compressive_strength * s,
+                tensile_strength: m.tensile_strength * s,
+                fracture_energy: m.fracture_energy * s,
+                hardening_modulus: m.hardening_modulus * s,
+                cap_factor: m.cap_factor,
+                cap_initial: m.cap_initial,
+            },
+            &dppc::Switches::from_model(switches),
+        )),
     }
 }

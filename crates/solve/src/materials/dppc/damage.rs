@@ -1,0 +1,191 @@
+//! Damage of the concrete (METHOD.md section 4): compressive damage and crushing (paper Eq.
+//! 15-18), tensile damage with the crack-band limit (Eq. 19-21).
+//!
+//! Compression: `D = (eps_v^p)^2 / eps_cru`, `eps_cru = (E/sc)/10000`, `phi_c^2 = 1 - D`, a
+//! history maximum; at `D >= 1` the particle is crushed.
+//!
+//! Tension, the linear-softening reading (a deviation from METHOD.md's `d_i = eps_i/eps_crc`,
+//! see docs/model.md): in each principal direction of the total strain the fraction of strength
+//! lost is `d_i = (eps_i - eps_0)/(eps_crc - eps_0)` clamped to [0, 1], `eps_0 = st/E`,
+//! `eps_crc = 2 G_f/(st dx)`, a history maximum. With the effective stress held at `st` by the
+//! cone, the Cauchy stress of a uniaxial test then falls linearly from `(eps_0, st)` to
+//! `(eps_crc, 0)`, and the work to full separation is `st eps_crc / 2 = G_f / dx`.
+//! Directions are not tracked: `d` is kept by rank of the principal strain (largest first).
+//! Scalar reading: `sigma = prod_i (1 - d_i) sigma_bar` (so METHOD.md's `phi_i = 1 - d_i`).
+//! Orthotropic reading: the k-th largest principal effective stress, if tensile, is scaled by
+//! `1 - d_k`.
+
+use crate::materials::StrainStep;
+use rcsph_exchange::tensor::{from_matrix, principal_frame, to_matrix, Sym6};
+
+/// A principal direction takes tensile damage only where the effective stress across it is
+/// tensile by more than this fraction of st: the lateral directions of a uniaxial tension test
+/// (zero stress, but positive strain from the cone's dilatancy) stay intact.
+pub const TENSILE_FRACTION: f64 = 1e-3;
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Compression {
+    pub eps_cru: f64,
+}
+
+impl Compression {
+    pub fn new(youngs_modulus: f64, sc: f64) -> Self {
+        Self {
+            eps_cru: youngs_modulus / sc / 10000.0,
+        }
+    }
+    /// `D` of a volumetric plastic strain, capped at 1.
+    pub fn damage(&self, eps_v_p: f64) -> f64 {
+        (eps_v_p * eps_v_p / self.eps_cru).min(1.0)
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Reading {
+    Scalar,
+    Orthotropic,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tension {
+    pub st: f64,
+    /// Strain at the peak, `st/E`.
+    pub eps_0: f64,
+    /// `2 G_f / st`: `eps_crc` times the particle size.
+    pub crack_band: f64,
+    pub reading: Reading,
+}
+
+impl Tension {
+    pub fn new(youngs_modulus: f64, st: f64, fracture_energy: f64, reading: Reading) -> Self {
+        Self {
+            st,
+            eps_0: st / youngs_modulus,
+            crack_band: 2.0 * fracture_energy / st,
+            reading,
+        }
+    }
+
+    /// `eps_crc = 2 G_f / (st dx)`.
+    pub fn eps_crc(&self, dx: f64) -> f64 {
+        self.crack_band / dx
+    }
+
+    /// Fraction of the strength lost at a principal strain `eps`. Where `eps_crc <= eps_0` (a
+    /// particle too large for its fracture energy) the softening branch is vertical.
+    pub fn loss(&self, eps: f64, dx: f64) -> f64 {
+        if eps <= self.eps_0 {
+            return 0.0;
+        }
+        let span = self.eps_crc(dx) - self.eps_0;
+        if span <= 0.0 {
+            1.0
+        } else {
+            ((eps - self.eps_0) / span).min(1.0)
+        }
+    }
+
+    /// Raises the ranked damages `d` (3 values, largest principal strain first) from the total
+    /// strain of the step, in the directions where `sigma_bar` is tensile. Returns whether any
+    /// grew.
+    pub fn grow(&self, d: &mut [f64], sigma_bar: &Sym6, step: &StrainStep) -> bool {
+        let (vals, vecs) = principal_frame(&step.strain);
+        let sb = to_matrix(sigma_bar);
+        let mut grew = false;
+        for rank in 0..3 {
+            let k = 2 - rank;
+            if vals[k] <= self.eps_0 {
+                break;
+            }
+            let n = vecs.column(k);
+            if (n.transpose() * sb * n)[0] <= TENSILE_FRACTION * self.st {
+                continue;
+            }
+            let loss = self.loss(vals[k], step.dx);
+            if loss > d[rank] {
+                d[rank] = loss;
+                grew = true;
+            }
+        }
+        grew
+    }
+
+    /// The Cauchy stress of an effective stress under the ranked damages `d`.
+    pub fn apply(&self, d: &[f64], sigma_bar: &Sym6) -> Sym6 {
+        match self.reading {
+            Reading::Scalar => {
+                let phi = (1.0 - d[0]) * (1.0 - d[1]) * (1.0 - d[2]);
+                sigma_bar.map(|v| phi * v)
+            }
+            Reading::Orthotropic => {
+                if d.iter().all(|&v| v == 0.0) {
+                    return *sigma_bar;
+                }
+                let (mut vals, vecs) = principal_frame(sigma_bar);
+                for rank in 0..3 {
+                    let k = 2 - rank;
+                    if vals[k] > 0.0 {
+                        vals[k] *= 1.0 - d[rank];
+                    }
+                }
+                let m = vecs
+                    * nalgebra::Matrix3::from_diagonal(&nalgebra::Vector3::from(vals))
+                    * vecs.transpose();
+                from_matrix(&m)
+            }
+        }
+    }
+
+    /// Share of the tensile capacity lost, for output: `1 - prod (1 - d_i)`.
+    pub fn reported(d: &[f64]) -> f64 {
+        1.0 - (1.0 - d[0]) * (1.0 - d[1]) * (1.0 - d[2])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Matrix3;
+
+    #[test]
+    fn crack_band_strain_matches_method_example() {
+        // METHOD.md: G_f = 50 N/m for the mortar gives about 8400 microstrain at dx = 5 mm.
+        let t = Tension::new(16.6e9, 2.37e6, 50.0, Reading::Scalar);
+        assert!((t.eps_crc(0.005) - 8439e-6).abs() < 1e-6);
+        assert_eq!(t.loss(t.eps_0, 0.005), 0.0);
+        assert_eq!(t.loss(t.eps_crc(0.005), 0.005), 1.0);
+        let mid = 0.5 * (t.eps_0 + t.eps_crc(0.005));
+        assert!((t.loss(mid, 0.005) - 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn crushing_strain_is_sqrt_eps_cru() {
+        let c = Compression::new(20.5e9, 31.68e6);
+        assert!((c.eps_cru - 0.064709595959596).abs() < 1e-12);
+        assert!((c.damage(-c.eps_cru.sqrt()) - 1.0).abs() < 1e-12);
+        assert!(c.damage(-0.5 * c.eps_cru.sqrt()) < 0.26);
+    }
+
+    #[test]
+    fn orthotropic_reading_spares_compression() {
+        let t = Tension::new(20.5e9, 3.16e6, 50.0, Reading::Orthotropic);
+        let s = t.apply(&[0.5, 0.0, 0.0], &[2e6, 0.0, -10e6, 0.0, 0.0, 0.0]);
+        assert!(
+            (s[0] - 1e6).abs() < 1e-6 && (s[2] + 10e6).abs() < 1e-6,
+            "{s:?}"
+        );
+        let step = StrainStep {
+            deps: [0.0; 6],
+            spin: Matrix3::zeros(),
+            strain: [1e-3, -2e-4, -2e-4, 0.0, 0.0, 0.0],
+            dx: 0.01,
+        };
+        // Uniaxial tension: only the axial direction is damaged.
+        let mut d = [0.0; 3];
+        assert!(t.grow(&mut d, &[3.16e6, 0.0, 0.0, 0.0, 0.0, 0.0], &step));
+        assert!(d[0] > 0.0 && d[1] == 0.0 && d[2] == 0.0);
+        // No tensile effective stress, no damage, whatever the strain.
+        let mut d = [0.0; 3];
+        assert!(!t.grow(&mut d, &[-1e6, 0.0, 0.0, 0.0, 0.0, 0.0], &step));
+    }
+}

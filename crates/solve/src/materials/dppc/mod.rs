@@ -1,0 +1,391 @@
+//! The DPPC concrete of the paper (METHOD.md section 4): a Drucker-Prager cone ([`cone`]) with a
+//! plane cap ([`cap`]) integrated on the effective stress `sigma_bar` by an elastic predictor
+//! and a return map, then damage ([`damage`]): `sigma = phi_t phi_c^2 sigma_bar`.
+//!
+//! # History layout (per particle, in this order; a part that is switched off is absent)
+//!
+//! | slot | present when | content |
+//! |---|---|---|
+//! | 0..6 | always | effective stress `sigma_bar` `[xx, yy, zz, xy, yz, zx]`, co-rotated each step |
+//! | 6 | always | `kappa`, cone plastic strain (axial plastic strain of uniaxial compression) |
+//! | next | `cap` | `eps_v^p`, volumetric plastic strain `tr(eps^p)` (cone dilatancy + cap compaction) |
+//! | next | `cap` and `compression_damage` | `D`, compressive damage |
+//! | next 3 | `tension_damage` not `off` | `d_1, d_2, d_3`, strength lost by rank of principal strain |
+//! | last | any damage | flags: 1 cracked, 2 crushed, 8 cap has yielded (damage onset) |
+//!
+//! Compressive damage needs the cap (it starts at the onset of cap yielding), so
+//! `compression_damage` without `cap` stores and computes nothing.
+
+pub mod cap;
+pub mod cone;
+pub mod damage;
+
+use super::{compliance, dissipation, hooke, lame, rotate, Material, PointReport, StrainStep};
+use cap::Cap;
+use cone::Cone;
+use damage::{Compression, Reading, Tension};
+use rcsph_exchange::frame::flag;
+use rcsph_exchange::scene::{Model, TensionDamage};
+use rcsph_exchange::tensor::{deviator, j2, max_principal, trace, Sym6};
+
+/// Internal flag: the cap has yielded once, so compressive damage accumulates.
+const CAP_YIELDED: u8 = 8;
+const SIGMA_BAR: usize = 0;
+const KAPPA: usize = 6;
+
+/// Parameters after `scale` (see [`super::build`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DppcParams {
+    pub density: f64,
+    pub youngs_modulus: f64,
+    pub poisson_ratio: f64,
+    pub compressive_strength: f64,
+    pub tensile_strength: f64,
+    pub fracture_energy: f64,
+    pub hardening_modulus: f64,
+    pub cap_factor: f64,
+    pub cap_initial: f64,
+}
+
+/// The `[model]` switches this material reads.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Switches {
+    pub cap: bool,
+    pub compression_damage: bool,
+    pub tension: Option<Reading>,
+}
+
+impl Switches {
+    pub fn from_model(m: &Model) -> Self {
+        let tension = match m.tension_damage {
+            TensionDamage::Off => None,
+            TensionDamage::Scalar => Some(Reading::Scalar),
+            TensionDamage::Orthotropic => Some(Reading::Orthotropic),
+        };
+        Self {
+            cap: m.cap,
+            compression_damage: m.compression_damage,
+            tension,
+        }
+    }
+    /// The plain Drucker-Prager cone.
+    pub fn cone_only() -> Self {
+        Self {
+            cap: false,
+            compression_damage: false,
+            tension: None,
+        }
+    }
+}
+
+/// Which surface a return went to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Surface {
+    Elastic,
+    Cone,
+    Apex,
+    Cap,
+    Corner,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Layout {
+    len: usize,
+    eps_v_p: Option<usize>,
+    damage_c: Option<usize>,
+    damage_t: Option<usize>,
+    flags: Option<usize>,
+}
+
+#[derive(Debug, Clone)]
+pub struct Dppc {
+    density: f64,
+    lambda: f64,
+    mu: f64,
+    bulk: f64,
+    cone: Cone,
+    cap: Option<Cap>,
+    compression: Option<Compression>,
+    tension: Option<Tension>,
+    layout: Layout,
+    /// Acceptance tolerance of a trial against a surface (Pa).
+    tol: f64,
+}
+
+/// The result of the plastic corrector.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Corrected {
+    pub sigma_bar: Sym6,
+    pub kappa: f64,
+    pub eps_v_p: f64,
+    pub surface: Surface,
+}
+
+impl Dppc {
+    pub fn new(p: &DppcParams, sw: &Switches) -> Self {
+        let (lambda, mu) = lame(p.youngs_modulus, p.poisson_ratio);
+        let sc = p.compressive_strength;
+        let cap = sw.cap.then(|| Cap::new(sc, p.cap_factor, p.cap_initial));
+        let compression =
+            (sw.cap && sw.compression_damage).then(|| Compression::new(p.youngs_modulus, sc));
+        let tension = sw
+            .tension
+            .map(|r| Tension::new(p.youngs_modulus, p.tensile_strength, p.fracture_energy, r));
+        let mut next = KAPPA + 1;
+        let mut slot = |present: bool, n: usize| {
+            present.then(|| {
+                next += n;
+                next - n
+            })
+        };
+        let eps_v_p = slot(cap.is_some(), 1);
+        let damage_c = slot(compression.is_some(), 1);
+        let damage_t = slot(tension.is_some(), 3);
+        let flags = slot(compression.is_some() || tension.is_some(), 1);
+        let layout = Layout {
+            len: next,
+            eps_v_p,
+            damage_c,
+            damage_t,
+            flags,
+        };
+        Self {
+            density: p.density,
+            lambda,
+            mu,
+            bulk: lambda + 2.0 * mu / 3.0,
+            cone: Cone::new(sc, p.tensile_strength, p.hardening_modulus),
+            cap,
+            compression,
+            tension,
+            layout,
+            tol: 1e-12 * sc,
+        }
+    }
+
+    pub fn cone(&self) -> &Cone {
+        &self.cone
+    }
+    pub fn cap(&self) -> Option<&Cap> {
+        self.cap.as_ref()
+    }
+    pub fn tension(&self) -> Option<&Tension> {
+        self.tension.as_ref()
+    }
+    pub fn compression(&self) -> Option<&Compression> {
+        self.compression.as_ref()
+    }
+
+    /// The effective stress kept in the history.
+    pub fn effective_stress(&self, h: &[f64]) -> Sym6 {
+        let b = &h[SIGMA_BAR..SIGMA_BAR + 6];
+        [b[0], b[1], b[2], b[3], b[4], b[5]]
+    }
+
+    /// Cone and (when present) cap functions of an effective stress for the particle's
+    /// hardening state; `<= 0` inside.
+    pub fn surfaces(&self, sigma_bar: &Sym6, h: &[f64]) -> (f64, Option<f64>) {
+        let i1 = trace(sigma_bar);
+        let f_dp = self.cone.f(i1, j2(sigma_bar).sqrt(), h[KAPPA]);
+        let f_pc = self
+            .cap
+            .map(|c| c.f(i1, self.layout.eps_v_p.map_or(0.0, |k| h[k])));
+        (f_dp, f_pc)
+    }
+
+    fn flags(&self, h: &[f64]) -> u8 {
+        self.layout.flags.map_or(0, |k| h[k] as u8)
+    }
+
+    /// Plastic corrector of a trial effective stress (the return map of cone, apex, cap and
+    /// corner), for the hardening state `kappa`, `eps_v_p` at the start of the step.
+    pub fn correct(&self, trial: &Sym6, kappa: f64, eps_v_p: f64) -> Corrected {
+        let i1 = trace(trial);
+        let s = deviator(trial);
+        let sj = (0.5 * rcsph_exchange::tensor::ddot(&s, &s)).sqrt();
+        let build = |i1n: f64, sjn: f64| -> Sym6 {
+            let r = if sj > 0.0 { sjn / sj } else { 0.0 };
+            let p = i1n / 3.0;
+            [
+                r * s[0] + p,
+                r * s[1] + p,
+                r * s[2] + p,
+                r * s[3],
+                r * s[4],
+                r * s[5],
+            ]
+        };
+        let cone_ok = self.cone.f(i1, sj, kappa) <= self.tol;
+        let cap_ok = self.cap.map_or(true, |c| c.f(i1, eps_v_p) <= self.tol);
+        if cone_ok && cap_ok {
+            return Corrected {
+                sigma_bar: *trial,
+                kappa,
+                eps_v_p,
+                surface: Surface::Elastic,
+            };
+        }
+        let a = self.cone.alpha;
+        let via_cone = || {
+            let r = self.cone.ret(self.bulk, self.mu, i1, sj, kappa);
+            let c = Corrected {
+                sigma_bar: build(r.i1, r.sqrt_j2),
+                kappa: kappa + self.cone.kappa_rate() * r.dlambda,
+                eps_v_p: eps_v_p + 3.0 * a * r.dlambda,
+                surface: if r.apex { Surface::Apex } else { Surface::Cone },
+            };
+            (c, r.i1)
+        };
+        let Some(cap) = self.cap else {
+            return via_cone().0;
+        };
+        if !cap_ok {
+            let r = cap.ret(self.bulk, i1, sj, eps_v_p);
+            if self.cone.f(r.i1, sj, kappa) <= self.tol {
+                return Corrected {
+                    sigma_bar: build(r.i1, sj),
+                    kappa,
+                    eps_v_p: r.eps_v_p,
+                    surface: Surface::Cap,
+                };
+            }
+        }
+        if !cone_ok {
+            let (c, i1n) = via_cone();
+            if cap.f(i1n, c.eps_v_p) <= self.tol {
+                return c;
+            }
+        }
+        let r = cap.corner(&self.cone, self.bulk, self.mu, i1, sj, kappa, eps_v_p);
+        Corrected {
+            sigma_bar: build(r.i1, r.sqrt_j2),
+            kappa: kappa + self.cone.kappa_rate() * r.dlambda_cone,
+            eps_v_p: r.eps_v_p,
+            surface: Surface::Corner,
+        }
+    }
+
+    /// Damaged Cauchy stress of the history's effective stress.
+    fn cauchy(&self, sigma_bar: &Sym6, h: &[f64]) -> Sym6 {
+        let mut sigma = match (self.tension, self.layout.damage_t) {
+            (Some(t), Some(k)) => t.apply(&h[k..k + 3], sigma_bar),
+            _ => *sigma_bar,
+        };
+        if let Some(k) = self.layout.damage_c {
+            let phi2 = 1.0 - h[k];
+            sigma = sigma.map(|v| phi2 * v);
+        }
+        sigma
+    }
+}
+
+impl Material for Dppc {
+    fn density(&self) -> f64 {
+        self.density
+    }
+    fn p_wave_modulus(&self) -> f64 {
+        self.lambda + 2.0 * self.mu
+    }
+    fn history_len(&self) -> usize {
+        self.layout.len
+    }
+    fn init_history(&self, h: &mut [f64]) {
+        h[..self.layout.len].fill(0.0);
+    }
+    fn update(&self, stress: &mut Sym6, h: &mut [f64], step: &StrainStep) -> f64 {
+        let mut flags = self.flags(h);
+        if flags & flag::CRUSHED != 0 {
+            *stress = [0.0; 6];
+            return 0.0;
+        }
+        let start = rotate(stress, &step.spin);
+        let start_bar = rotate(&self.effective_stress(h), &step.spin);
+        let inc = hooke(self.lambda, self.mu, &step.deps);
+        let mut trial = start_bar;
+        for k in 0..6 {
+            trial[k] += inc[k];
+        }
+        let eps_v_p = self.layout.eps_v_p.map_or(0.0, |k| h[k]);
+        let c = self.correct(&trial, h[KAPPA], eps_v_p);
+        h[SIGMA_BAR..SIGMA_BAR + 6].copy_from_slice(&c.sigma_bar);
+        h[KAPPA] = c.kappa;
+        if let Some(k) = self.layout.eps_v_p {
+            h[k] = c.eps_v_p;
+        }
+        let mut inelastic = c.surface != Surface::Elastic;
+
+        if let (Some(comp), Some(k)) = (self.compression, self.layout.damage_c) {
+            if matches!(c.surface, Surface::Cap | Surface::Corner) {
+                flags |= CAP_YIELDED;
+            }
+            if flags & CAP_YIELDED != 0 {
+                let d = comp.damage(c.eps_v_p);
+                if d > h[k] {
+                    h[k] = d;
+                    inelastic = true;
+                }
+                if h[k] >= 1.0 {
+                    flags |= flag::CRUSHED;
+                }
+            }
+        }
+        if let (Some(t), Some(k)) = (self.tension, self.layout.damage_t) {
+            if flags & flag::CRACKED == 0 {
+                let i1 = trace(&c.sigma_bar);
+                // Largest principal stress <= I1/3 + (2/sqrt3) sqrt(J2): skip the eigen-solve
+                // where even that bound is below st.
+                let bound = i1 / 3.0 + 2.0 / 3f64.sqrt() * j2(&c.sigma_bar).sqrt();
+                let cone_tension = matches!(c.surface, Surface::Cone | Surface::Apex) && i1 > 0.0;
+                let rankine = bound >= t.st * (1.0 - 1e-9)
+                    && max_principal(&c.sigma_bar) >= t.st * (1.0 - 1e-9);
+                if cone_tension || rankine {
+                    flags |= flag::CRACKED;
+                }
+            }
+            if flags & flag::CRACKED != 0 && t.grow(&mut h[k..k + 3], &c.sigma_bar, step) {
+                inelastic = true;
+            }
+        }
+        if let Some(k) = self.layout.flags {
+            h[k] = flags as f64;
+        }
+        *stress = if flags & flag::CRUSHED != 0 {
+            [0.0; 6]
+        } else {
+            self.cauchy(&c.sigma_bar, h)
+        };
+        if !inelastic {
+            return 0.0;
+        }
+        let (lambda, mu) = (self.lambda, self.mu);
+        let end_elastic = if flags & flag::CRUSHED != 0 {
+            [0.0; 6]
+        } else {
+            compliance(lambda, mu, &c.sigma_bar)
+        };
+        dissipation(
+            &start,
+            &compliance(lambda, mu, &start_bar),
+            stress,
+            &end_elastic,
+            &step.deps,
+        )
+    }
+    fn report(&self, h: &[f64]) -> PointReport {
+        PointReport {
+            damage_tension: self
+                .layout
+                .damage_t
+                .map_or(0.0, |k| Tension::reported(&h[k..k + 3])),
+            damage_compression: self.layout.damage_c.map_or(0.0, |k| h[k]),
+            plastic_strain: h[KAPPA],
+            flags: self.flags(h) & (flag::CRACKED | flag::CRUSHED),
+        }
+    }
+    fn volumetric_plastic_strain(&self, h: &[f64]) -> f64 {
+        self.layout.eps_v_p.map_or(0.0, |k| h[k])
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,343 @@
+//! Unit tests of the DPPC return map, history and damage on single steps.
+
+use super::*;
+use nalgebra::Matrix3;
+use rcsph_exchange::tensor::{ddot, principal_values};
+
+const SC: f64 = 31.68e6;
+const ST: f64 = 3.16e6;
+
+/// K2000 concrete (paper Table 2).
+pub fn k2000() -> DppcParams {
+    DppcParams {
+        density: 2350.0,
+        youngs_modulus: 20.5e9,
+        poisson_ratio: 0.17,
+        compressive_strength: SC,
+        tensile_strength: ST,
+        fracture_energy: 50.0,
+        hardening_modulus: 0.0,
+        cap_factor: 2.5,
+        cap_initial: 1.25,
+    }
+}
+
+fn all_on() -> Switches {
+    Switches {
+        cap: true,
+        compression_damage: true,
+        tension: Some(Reading::Scalar),
+    }
+}
+
+fn step(deps: Sym6, strain: Sym6) -> StrainStep {
+    StrainStep {
+        deps,
+        spin: Matrix3::zeros(),
+        strain,
+        dx: 0.01,
+    }
+}
+
+/// Deterministic pseudo-random numbers in [-1, 1) (no test depends on a seed being lucky: the
+/// loops assert on every sample).
+struct Lcg(u64);
+impl Lcg {
+    fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    }
+}
+
+#[test]
+fn every_return_lands_on_its_surface() {
+    let mut rng = Lcg(7);
+    let mut seen = std::collections::BTreeMap::new();
+    for h in [0.0, 5e9] {
+        let m = Dppc::new(
+            &DppcParams {
+                hardening_modulus: h,
+                ..k2000()
+            },
+            &all_on(),
+        );
+        let cone = m.cone();
+        let cap = m.cap().unwrap();
+        for i in 0..20000 {
+            let kappa = if i % 2 == 0 { 0.0 } else { 1e-3 };
+            let ev = [0.0, -0.05, 0.02][i % 3];
+            let p = 15e6 * rng.next() - 5e6;
+            let size = 30e6 * rng.next().powi(2);
+            let dev = [
+                rng.next(),
+                rng.next(),
+                rng.next(),
+                rng.next(),
+                rng.next(),
+                rng.next(),
+            ]
+            .map(|v| size * v);
+            let d = deviator(&dev);
+            let trial = [d[0] + p, d[1] + p, d[2] + p, d[3], d[4], d[5]];
+            let c = m.correct(&trial, kappa, ev);
+            let i1 = trace(&c.sigma_bar);
+            let sj = j2(&c.sigma_bar).sqrt();
+            let f_dp = cone.f(i1, sj, c.kappa);
+            let f_pc = cap.f(i1, c.eps_v_p);
+            let tol = 1e-9 * SC;
+            *seen.entry(format!("{:?}", c.surface)).or_insert(0) += 1;
+            match c.surface {
+                Surface::Elastic => assert!(f_dp <= tol && f_pc <= tol),
+                Surface::Cone => assert!(f_dp.abs() < tol && f_pc <= tol && sj > 0.0),
+                Surface::Apex => {
+                    assert!(sj < 1e-9 && f_dp.abs() < tol);
+                    assert!((i1 - cone.apex_i1(c.kappa)).abs() < tol);
+                }
+                Surface::Cap => {
+                    assert!(f_pc.abs() < tol && f_dp <= tol, "{f_pc} {f_dp}");
+                    // The cap changes I1 only: the deviator is the trial's, to rounding.
+                    let (a, b) = (deviator(&c.sigma_bar), deviator(&trial));
+                    for k in 0..6 {
+                        assert!((a[k] - b[k]).abs() < 1e-12 * SC);
+                    }
+                    assert_eq!(c.kappa, kappa);
+                    assert!(c.eps_v_p < ev);
+                }
+                Surface::Corner => {
+                    assert!(f_pc.abs() < tol && f_dp.abs() < tol, "{f_pc} {f_dp}");
+                    assert!(c.kappa > kappa && sj > 0.0);
+                }
+            }
+            // Plastic flow never softens the hardening variable.
+            assert!(c.kappa >= kappa);
+        }
+    }
+    // The sample reaches every branch.
+    for s in ["Elastic", "Cone", "Apex", "Cap", "Corner"] {
+        assert!(seen.get(s).copied().unwrap_or(0) > 50, "{s}: {seen:?}");
+    }
+}
+
+#[test]
+fn cone_return_is_associated_in_stress_space() {
+    // Closest-point property of an associated return: sigma_trial - sigma is C : (alpha I +
+    // s/(2 sqrt J2)) dlambda, i.e. its deviator is parallel to s and its trace is 9 K alpha
+    // dlambda for the dlambda that shrank sqrt(J2) by mu dlambda.
+    let m = Dppc::new(&k2000(), &Switches::cone_only());
+    let trial = [-10e6, 25e6, 5e6, 12e6, -3e6, 4e6];
+    let c = m.correct(&trial, 0.0, 0.0);
+    assert_eq!(c.surface, Surface::Cone);
+    let dl = (j2(&trial).sqrt() - j2(&c.sigma_bar).sqrt()) / m.mu;
+    let d_i1 = trace(&trial) - trace(&c.sigma_bar);
+    assert!((d_i1 - 9.0 * m.bulk * m.cone.alpha * dl).abs() < 1e-9 * SC);
+    let (st, sn) = (deviator(&trial), deviator(&c.sigma_bar));
+    let ratio = j2(&c.sigma_bar).sqrt() / j2(&trial).sqrt();
+    for k in 0..6 {
+        assert!((sn[k] - ratio * st[k]).abs() < 1e-9 * SC);
+    }
+}
+
+#[test]
+fn unloading_from_a_plastic_state_is_elastic() {
+    for sw in [Switches::cone_only(), all_on()] {
+        let m = Dppc::new(&k2000(), &sw);
+        let mut h = vec![0.0; m.history_len()];
+        m.init_history(&mut h);
+        let mut s = [0.0; 6];
+        let mut strain = [0.0; 6];
+        // Confined shear that yields on the cone.
+        let load = [-2e-5, -2e-5, -2e-5, 2e-4, 0.0, 0.0];
+        for _ in 0..10 {
+            for k in 0..6 {
+                strain[k] += load[k];
+            }
+            m.update(&mut s, &mut h, &step(load, strain));
+        }
+        assert!(h[KAPPA] > 0.0, "the loading must be plastic");
+        let before = h.clone();
+        let s0 = s;
+        let back = load.map(|v| -0.3 * v);
+        for k in 0..6 {
+            strain[k] += back[k];
+        }
+        let d = m.update(&mut s, &mut h, &step(back, strain));
+        // The effective stress takes the elastic increment; the Cauchy stress is it under the
+        // unchanged damage.
+        let inc = hooke(m.lambda, m.mu, &back);
+        for k in 0..6 {
+            assert!(
+                (h[k] - before[k] - inc[k]).abs() < 1e-6,
+                "{k}: {} vs {}",
+                h[k] - before[k],
+                inc[k]
+            );
+        }
+        let phi = if sw.tension.is_some() {
+            s0[3] / before[3]
+        } else {
+            1.0
+        };
+        assert!(phi > 0.0 && phi <= 1.0);
+        for k in 0..6 {
+            assert!((s[k] - phi * h[k]).abs() < 1e-6 * SC);
+        }
+        assert_eq!(d, 0.0);
+        assert_eq!(
+            &h[6..],
+            &before[6..],
+            "no history but the stress may change on unloading"
+        );
+    }
+}
+
+#[test]
+fn switched_off_parts_are_not_stored() {
+    let n = |sw: Switches| Dppc::new(&k2000(), &sw).history_len();
+    assert_eq!(n(Switches::cone_only()), 7);
+    assert_eq!(
+        n(Switches {
+            cap: true,
+            ..Switches::cone_only()
+        }),
+        8
+    );
+    // Compressive damage starts with cap yielding: without the cap it is not stored.
+    assert_eq!(
+        n(Switches {
+            compression_damage: true,
+            ..Switches::cone_only()
+        }),
+        7
+    );
+    assert_eq!(
+        n(Switches {
+            cap: true,
+            compression_damage: true,
+            tension: None
+        }),
+        10
+    );
+    assert_eq!(
+        n(Switches {
+            tension: Some(Reading::Scalar),
+            ..Switches::cone_only()
+        }),
+        11
+    );
+    assert_eq!(n(all_on()), 13);
+    // Without the cap, hydrostatic compression stays elastic at any pressure.
+    let m = Dppc::new(&k2000(), &Switches::cone_only());
+    let c = m.correct(&[-1e9, -1e9, -1e9, 0.0, 0.0, 0.0], 0.0, 0.0);
+    assert_eq!(c.surface, Surface::Elastic);
+}
+
+#[test]
+fn crushed_particle_carries_no_stress_for_ever() {
+    let m = Dppc::new(&k2000(), &all_on());
+    let mut h = vec![0.0; m.history_len()];
+    let mut s = [0.0; 6];
+    let mut strain = [0.0; 6];
+    let de = [-5e-3; 3];
+    let mut crushed_at = None;
+    for i in 0..200 {
+        let deps = [de[0], de[1], de[2], 0.0, 0.0, 0.0];
+        for k in 0..3 {
+            strain[k] += deps[k];
+        }
+        m.update(&mut s, &mut h, &step(deps, strain));
+        let rep = m.report(&h);
+        if rep.flags & flag::CRUSHED != 0 {
+            crushed_at.get_or_insert(i);
+            assert_eq!(s, [0.0; 6]);
+            assert_eq!(rep.damage_compression, 1.0);
+        }
+    }
+    assert!(crushed_at.is_some());
+    // Any later deformation, including unloading and tension, leaves it stress-free.
+    for deps in [
+        [1e-2, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0, 3e-3, 1e-3, 0.0],
+        [-1e-2; 6],
+    ] {
+        assert_eq!(m.update(&mut s, &mut h, &step(deps, strain)), 0.0);
+        assert_eq!(s, [0.0; 6]);
+    }
+}
+
+#[test]
+fn damaged_stress_is_the_scaled_effective_stress() {
+    // Scalar reading: sigma = phi_t phi_c^2 sigma_bar, checked on a state with both damages.
+    let m = Dppc::new(&k2000(), &all_on());
+    let mut h = vec![0.0; m.history_len()];
+    let sb = [1e6, -2e6, 0.5e6, 0.3e6, 0.0, 0.1e6];
+    h[..6].copy_from_slice(&sb);
+    let (kc, kt) = (m.layout.damage_c.unwrap(), m.layout.damage_t.unwrap());
+    h[kc] = 0.25;
+    h[kt] = 0.5;
+    h[kt + 1] = 0.2;
+    let sigma = m.cauchy(&sb, &h);
+    for k in 0..6 {
+        assert!((sigma[k] - 0.75 * 0.5 * 0.8 * sb[k]).abs() < 1e-9);
+    }
+    let rep = m.report(&h);
+    assert!((rep.damage_tension - (1.0 - 0.5 * 0.8)).abs() < 1e-15);
+    // Orthotropic: only the tensile principal values shrink.
+    let m = Dppc::new(
+        &k2000(),
+        &Switches {
+            tension: Some(Reading::Orthotropic),
+            ..all_on()
+        },
+    );
+    let (kc, kt) = (m.layout.damage_c.unwrap(), m.layout.damage_t.unwrap());
+    let mut h = vec![0.0; m.history_len()];
+    h[kc] = 0.0;
+    h[kt] = 0.5;
+    let sigma = m.cauchy(&sb, &h);
+    let (pb, ps) = (principal_values(&sb), principal_values(&sigma));
+    assert!(
+        (ps[2] - 0.5 * pb[2]).abs() < 1e-6 && (ps[0] - pb[0]).abs() < 1e-6,
+        "{pb:?} {ps:?}"
+    );
+}
+
+#[test]
+fn dissipation_closes_the_work_balance_of_a_plastic_step() {
+    // Stress work of the step = change of recoverable energy + dissipated, by construction;
+    // checked here against the plastic work sigma : deps^p of a perfectly plastic cone step,
+    // which it must equal to second order in the step.
+    let m = Dppc::new(&k2000(), &Switches::cone_only());
+    let mut h = vec![0.0; m.history_len()];
+    let mut s = [0.0; 6];
+    let deps = [-1e-5, 0.0, 0.0, 2e-5, 0.0, 0.0];
+    let mut total = 0.0;
+    let mut strain = [0.0; 6];
+    let mut plastic_work = 0.0;
+    for _ in 0..300 {
+        for k in 0..6 {
+            strain[k] += deps[k];
+        }
+        let s0 = s;
+        total += m.update(&mut s, &mut h, &step(deps, strain));
+        // deps^p = deps - C^-1 dsigma.
+        let ds = [
+            s[0] - s0[0],
+            s[1] - s0[1],
+            s[2] - s0[2],
+            s[3] - s0[3],
+            s[4] - s0[4],
+            s[5] - s0[5],
+        ];
+        let de = compliance(m.lambda, m.mu, &ds);
+        let dp = [0, 1, 2, 3, 4, 5].map(|k| deps[k] - de[k]);
+        plastic_work += ddot(&s, &dp);
+    }
+    assert!(total > 0.0);
+    assert!(
+        (total - plastic_work).abs() < 1e-3 * plastic_work,
+        "{total} vs {plastic_work}"
+    );
+}
