@@ -113,30 +113,17 @@ pub fn compliance(lambda: f64, mu: f64, sigma: &Sym6) -> Sym6 {
     ]
 }
 
-/// Energy dissipated over one inelastic step, per unit volume: the stress work of the step
-/// (trapezoidal rule, `(sigma_0 + sigma_1)/2 : deps`) minus the change of the recoverable
-/// energy `psi = sigma : eps_e / 2`. `start` is the co-rotated stress at the start of the step
-/// and `start_elastic`, `end_elastic` the elastic strains whose work is recoverable. This is the
-/// reading under which "stress work = stored + dissipated" holds step by step for a solver that
-/// integrates the stress power with the trapezoidal rule, whatever the model (plasticity,
-/// damage, crushing).
-pub fn dissipation(
-    start: &Sym6,
-    start_elastic: &Sym6,
-    end: &Sym6,
-    end_elastic: &Sym6,
-    deps: &Sym6,
-) -> f64 {
+/// Energy dissipated by one inelastic step, per unit volume, in the backward-Euler reading of
+/// the dissipation rate `sigma : deps^p - psi_bar dphi`: the plastic work `stress : deps_p` at
+/// the end of the step, plus the elastic energy that damage growth released,
+/// `(undamaged_stress - stress) : eps_e / 2`, where `undamaged_stress` is the end-of-step stress
+/// under the damage of the start of the step and `eps_e` the end-of-step elastic strain. Both
+/// terms are non-negative for associated flow on a convex surface and for growing damage, in
+/// steps of any size. For small steps, stress work = change of stored energy + this.
+pub fn dissipation(stress: &Sym6, deps_p: &Sym6, undamaged_stress: &Sym6, eps_e: &Sym6) -> f64 {
     use rcsph_exchange::tensor::ddot;
-    let mid = [
-        0.5 * (start[0] + end[0]),
-        0.5 * (start[1] + end[1]),
-        0.5 * (start[2] + end[2]),
-        0.5 * (start[3] + end[3]),
-        0.5 * (start[4] + end[4]),
-        0.5 * (start[5] + end[5]),
-    ];
-    ddot(&mid, deps) - 0.5 * (ddot(end, end_elastic) - ddot(start, start_elastic))
+    let released = [0, 1, 2, 3, 4, 5].map(|k| undamaged_stress[k] - stress[k]);
+    ddot(stress, deps_p) + 0.5 * ddot(&released, eps_e)
 }
 
 /// A material parameter outside its valid range.

@@ -70,9 +70,8 @@ impl Material for VonMises {
         history[EPS_P] = 0.0;
     }
     fn update(&self, stress: &mut Sym6, history: &mut [f64], step: &StrainStep) -> f64 {
-        let start = rotate(stress, &step.spin);
         let inc = hooke(self.lambda, self.mu, &step.deps);
-        let mut trial = start;
+        let mut trial = rotate(stress, &step.spin);
         for k in 0..6 {
             trial[k] += inc[k];
         }
@@ -91,12 +90,13 @@ impl Material for VonMises {
             stress[k] = shrink * s[k] + if k < 3 { p } else { 0.0 };
         }
         history[EPS_P] += dgamma;
+        // deps^p = C^-1 (trial - sigma); no damage.
+        let back = [0, 1, 2, 3, 4, 5].map(|k| trial[k] - stress[k]);
         dissipation(
-            &start,
-            &compliance(self.lambda, self.mu, &start),
             stress,
-            &compliance(self.lambda, self.mu, stress),
-            &step.deps,
+            &compliance(self.lambda, self.mu, &back),
+            stress,
+            &[0.0; 6],
         )
     }
     fn report(&self, history: &[f64]) -> PointReport {

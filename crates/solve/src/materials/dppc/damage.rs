@@ -12,8 +12,10 @@
 //! `(eps_crc, 0)`, and the work to full separation is `st eps_crc / 2 = G_f / dx`.
 //! Directions are not tracked: `d` is kept by rank of the principal strain (largest first).
 //! Scalar reading: `sigma = prod_i (1 - d_i) sigma_bar` (so METHOD.md's `phi_i = 1 - d_i`).
-//! Orthotropic reading: the k-th largest principal effective stress, if tensile, is scaled by
-//! `1 - d_k`.
+//! Orthotropic reading: in the principal frame of the total strain, `sigma = Phi sigma_bar Phi`
+//! with `Phi = diag(sqrt(1 - d_k))` across open cracks (tensile normal effective stress) and 1
+//! across closed ones, so a tensile normal stress loses `d_k`, a compressive one nothing, and the
+//! shear across a crack the product of the two factors.
 
 use crate::materials::StrainStep;
 use rcsph_exchange::tensor::{from_matrix, principal_frame, to_matrix, Sym6};
@@ -110,8 +112,9 @@ impl Tension {
         grew
     }
 
-    /// The Cauchy stress of an effective stress under the ranked damages `d`.
-    pub fn apply(&self, d: &[f64], sigma_bar: &Sym6) -> Sym6 {
+    /// The Cauchy stress of an effective stress under the ranked damages `d`; `strain` (the
+    /// total strain) gives the damage directions of the orthotropic reading.
+    pub fn apply(&self, d: &[f64], sigma_bar: &Sym6, strain: &Sym6) -> Sym6 {
         match self.reading {
             Reading::Scalar => {
                 let phi = (1.0 - d[0]) * (1.0 - d[1]) * (1.0 - d[2]);
@@ -121,17 +124,25 @@ impl Tension {
                 if d.iter().all(|&v| v == 0.0) {
                     return *sigma_bar;
                 }
-                let (mut vals, vecs) = principal_frame(sigma_bar);
-                for rank in 0..3 {
-                    let k = 2 - rank;
-                    if vals[k] > 0.0 {
-                        vals[k] *= 1.0 - d[rank];
+                // In the principal frame of the strain, sigma' = Phi sigma_bar' Phi with
+                // Phi = diag(sqrt(1 - d_k)) across open cracks (tensile normal stress) and 1
+                // across closed ones: a tensile normal stress is scaled by 1 - d_k, a
+                // compressive one is kept, shear by the product of the two factors.
+                let (_, v) = principal_frame(strain);
+                let mut m = v.transpose() * to_matrix(sigma_bar) * v;
+                let f: [f64; 3] = std::array::from_fn(|c| {
+                    if m[(c, c)] > 0.0 {
+                        (1.0 - d[2 - c]).sqrt()
+                    } else {
+                        1.0
+                    }
+                });
+                for a in 0..3 {
+                    for b in 0..3 {
+                        m[(a, b)] *= f[a] * f[b];
                     }
                 }
-                let m = vecs
-                    * nalgebra::Matrix3::from_diagonal(&nalgebra::Vector3::from(vals))
-                    * vecs.transpose();
-                from_matrix(&m)
+                from_matrix(&(v * m * v.transpose()))
             }
         }
     }
@@ -169,11 +180,16 @@ mod tests {
     #[test]
     fn orthotropic_reading_spares_compression() {
         let t = Tension::new(20.5e9, 3.16e6, 50.0, Reading::Orthotropic);
-        let s = t.apply(&[0.5, 0.0, 0.0], &[2e6, 0.0, -10e6, 0.0, 0.0, 0.0]);
+        // Crack across x (the largest principal strain): the tensile xx and the shear xz shrink,
+        // the compressive zz and the uncracked yy do not.
+        let strain = [1e-3, 0.0, -1e-4, 0.0, 0.0, 0.0];
+        let s = t.apply(&[0.5, 0.0, 0.0], &[2e6, 1e6, -10e6, 0.0, 0.0, 3e6], &strain);
         assert!(
-            (s[0] - 1e6).abs() < 1e-6 && (s[2] + 10e6).abs() < 1e-6,
+            (s[0] - 1e6).abs() < 1e-6 && (s[1] - 1e6).abs() < 1e-6,
             "{s:?}"
         );
+        assert!((s[2] + 10e6).abs() < 1e-6, "{s:?}");
+        assert!((s[5] - 3e6 * 0.5f64.sqrt()).abs() < 1e-6, "{s:?}");
         let step = StrainStep {
             deps: [0.0; 6],
             spin: Matrix3::zeros(),

@@ -266,14 +266,25 @@ impl Dppc {
     }
 
     /// Damaged Cauchy stress of the history's effective stress.
-    fn cauchy(&self, sigma_bar: &Sym6, h: &[f64]) -> Sym6 {
-        let mut sigma = match (self.tension, self.layout.damage_t) {
-            (Some(t), Some(k)) => t.apply(&h[k..k + 3], sigma_bar),
+    fn cauchy(&self, sigma_bar: &Sym6, h: &[f64], strain: &Sym6) -> Sym6 {
+        let d_t = self.layout.damage_t.map(|k| [h[k], h[k + 1], h[k + 2]]);
+        self.damaged(sigma_bar, self.layout.damage_c.map(|k| h[k]), d_t, strain)
+    }
+
+    /// `phi_t phi_c^2 sigma_bar` for the given damages.
+    fn damaged(
+        &self,
+        sigma_bar: &Sym6,
+        d_c: Option<f64>,
+        d_t: Option<[f64; 3]>,
+        strain: &Sym6,
+    ) -> Sym6 {
+        let mut sigma = match (self.tension, d_t) {
+            (Some(t), Some(d)) => t.apply(&d, sigma_bar, strain),
             _ => *sigma_bar,
         };
-        if let Some(k) = self.layout.damage_c {
-            let phi2 = 1.0 - h[k];
-            sigma = sigma.map(|v| phi2 * v);
+        if let Some(d) = d_c {
+            sigma = sigma.map(|v| (1.0 - d) * v);
         }
         sigma
     }
@@ -298,7 +309,6 @@ impl Material for Dppc {
             *stress = [0.0; 6];
             return 0.0;
         }
-        let start = rotate(stress, &step.spin);
         let start_bar = rotate(&self.effective_stress(h), &step.spin);
         let inc = hooke(self.lambda, self.mu, &step.deps);
         let mut trial = start_bar;
@@ -312,7 +322,11 @@ impl Material for Dppc {
         if let Some(k) = self.layout.eps_v_p {
             h[k] = c.eps_v_p;
         }
-        let mut inelastic = c.surface != Surface::Elastic;
+        let plastic = c.surface != Surface::Elastic;
+        let mut damaged = false;
+        // Damage of the start of the step, for the energy that its growth releases.
+        let d_c0 = self.layout.damage_c.map(|k| h[k]);
+        let d_t0 = self.layout.damage_t.map(|k| [h[k], h[k + 1], h[k + 2]]);
 
         if let (Some(comp), Some(k)) = (self.compression, self.layout.damage_c) {
             if matches!(c.surface, Surface::Cap | Surface::Corner) {
@@ -322,7 +336,7 @@ impl Material for Dppc {
                 let d = comp.damage(c.eps_v_p);
                 if d > h[k] {
                     h[k] = d;
-                    inelastic = true;
+                    damaged = true;
                 }
                 if h[k] >= 1.0 {
                     flags |= flag::CRUSHED;
@@ -343,7 +357,7 @@ impl Material for Dppc {
                 }
             }
             if flags & flag::CRACKED != 0 && t.grow(&mut h[k..k + 3], &c.sigma_bar, step) {
-                inelastic = true;
+                damaged = true;
             }
         }
         if let Some(k) = self.layout.flags {
@@ -352,23 +366,29 @@ impl Material for Dppc {
         *stress = if flags & flag::CRUSHED != 0 {
             [0.0; 6]
         } else {
-            self.cauchy(&c.sigma_bar, h)
+            self.cauchy(&c.sigma_bar, h, &step.strain)
         };
-        if !inelastic {
+        if !plastic && !damaged {
             return 0.0;
         }
         let (lambda, mu) = (self.lambda, self.mu);
-        let end_elastic = if flags & flag::CRUSHED != 0 {
-            [0.0; 6]
+        // deps^p = C^-1 (trial - sigma_bar).
+        let back = [0, 1, 2, 3, 4, 5].map(|k| trial[k] - c.sigma_bar[k]);
+        let deps_p = if plastic {
+            compliance(lambda, mu, &back)
         } else {
-            compliance(lambda, mu, &c.sigma_bar)
+            [0.0; 6]
+        };
+        let undamaged = if damaged {
+            self.damaged(&c.sigma_bar, d_c0, d_t0, &step.strain)
+        } else {
+            *stress
         };
         dissipation(
-            &start,
-            &compliance(lambda, mu, &start_bar),
             stress,
-            &end_elastic,
-            &step.deps,
+            &deps_p,
+            &undamaged,
+            &compliance(lambda, mu, &c.sigma_bar),
         )
     }
     fn report(&self, h: &[f64]) -> PointReport {

@@ -278,7 +278,7 @@ fn damaged_stress_is_the_scaled_effective_stress() {
     h[kc] = 0.25;
     h[kt] = 0.5;
     h[kt + 1] = 0.2;
-    let sigma = m.cauchy(&sb, &h);
+    let sigma = m.cauchy(&sb, &h, &[0.0; 6]);
     for k in 0..6 {
         assert!((sigma[k] - 0.75 * 0.5 * 0.8 * sb[k]).abs() < 1e-9);
     }
@@ -296,7 +296,8 @@ fn damaged_stress_is_the_scaled_effective_stress() {
     let mut h = vec![0.0; m.history_len()];
     h[kc] = 0.0;
     h[kt] = 0.5;
-    let sigma = m.cauchy(&sb, &h);
+    // Strain coaxial with sigma_bar: only the largest (tensile) principal value shrinks.
+    let sigma = m.cauchy(&sb, &h, &sb.map(|v| v / 20e9));
     let (pb, ps) = (principal_values(&sb), principal_values(&sigma));
     assert!(
         (ps[2] - 0.5 * pb[2]).abs() < 1e-6 && (ps[0] - pb[0]).abs() < 1e-6,
