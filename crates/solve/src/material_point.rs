@@ -349,7 +349,14 @@ pub fn load(path: &Path) -> Result<Config> {
     let file = path.display();
     let text = std::fs::read_to_string(path).with_context(|| format!("{file}: cannot read"))?;
     let raw: PathFile = toml::from_str(&text).map_err(|e| anyhow!("{file}: {e}"))?;
-    materials::check(&raw.material).map_err(|e| anyhow!("{file}: material.{e}"))?;
+    materials::check(&raw.material).map_err(|e| {
+        anyhow!(
+            "{file}: key `material.{}` = {}: {}",
+            e.key,
+            e.value,
+            e.expected
+        )
+    })?;
     let positive = |key: &str, v: f64| {
         if v.is_finite() && v > 0.0 {
             Ok(())
@@ -430,6 +437,10 @@ pub fn write_csv(path: &Path, rows: &[Row]) -> Result<()> {
             write!(out, ",{v:e}").unwrap();
         }
         out.push('\n');
+    }
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir)
+            .with_context(|| format!("{}: cannot create", dir.display()))?;
     }
     std::fs::write(path, out).with_context(|| format!("{}: cannot write", path.display()))
 }

@@ -90,6 +90,7 @@ impl Tension {
     /// Raises the ranked damages `d` (3 values, largest principal strain first) from the total
     /// strain of the step, in the directions where `sigma_bar` is tensile. Returns whether any
     /// grew.
+    #[allow(clippy::needless_range_loop)] // rank indexes d and, reversed, the eigenpairs
     pub fn grow(&self, d: &mut [f64], sigma_bar: &Sym6, step: &StrainStep) -> bool {
         let (vals, vecs) = principal_frame(&step.strain);
         let sb = to_matrix(sigma_bar);

@@ -216,7 +216,7 @@ impl Dppc {
             ]
         };
         let cone_ok = self.cone.f(i1, sj, kappa) <= self.tol;
-        let cap_ok = self.cap.map_or(true, |c| c.f(i1, eps_v_p) <= self.tol);
+        let cap_ok = !matches!(self.cap, Some(c) if c.f(i1, eps_v_p) > self.tol);
         if cone_ok && cap_ok {
             return Corrected {
                 sigma_bar: *trial,
