@@ -13,6 +13,10 @@
 //! | next 3 | `tension_damage` not `off` | `d_1, d_2, d_3`, strength lost by rank of principal strain |
 //! | last | any damage | flags: 1 cracked, 2 crushed, 8 cap has yielded (damage onset) |
 //!
+//! The state is the history: `update` recomputes the Cauchy stress from `sigma_bar` and the
+//! damage and ignores the incoming Cauchy stress (beyond overwriting it). A solver that
+//! zeroes a particle's stress (erosion) must stop calling `update` for it.
+//!
 //! Compressive damage needs the cap (it starts at the onset of cap yielding), so
 //! `compression_damage` without `cap` stores and computes nothing.
 

@@ -306,39 +306,44 @@ fn damaged_stress_is_the_scaled_effective_stress() {
 }
 
 #[test]
-fn dissipation_closes_the_work_balance_of_a_plastic_step() {
-    // Stress work of the step = change of recoverable energy + dissipated, by construction;
-    // checked here against the plastic work sigma : deps^p of a perfectly plastic cone step,
-    // which it must equal to second order in the step.
-    let m = Dppc::new(&k2000(), &Switches::cone_only());
-    let mut h = vec![0.0; m.history_len()];
-    let mut s = [0.0; 6];
-    let deps = [-1e-5, 0.0, 0.0, 2e-5, 0.0, 0.0];
-    let mut total = 0.0;
-    let mut strain = [0.0; 6];
-    let mut plastic_work = 0.0;
-    for _ in 0..300 {
-        for k in 0..6 {
-            strain[k] += deps[k];
-        }
-        let s0 = s;
-        total += m.update(&mut s, &mut h, &step(deps, strain));
-        // deps^p = deps - C^-1 dsigma.
-        let ds = [
-            s[0] - s0[0],
-            s[1] - s0[1],
-            s[2] - s0[2],
-            s[3] - s0[3],
-            s[4] - s0[4],
-            s[5] - s0[5],
+fn stress_work_is_stored_plus_dissipated_energy() {
+    // Energy balance of a path that yields on the cone, cracks, softens and crushes nothing:
+    // the stress work (trapezoidal) equals the stored energy sigma : C^-1 : sigma_bar / 2 plus
+    // the dissipated energy, to first order in the step.
+    for sw in [Switches::cone_only(), all_on()] {
+        let m = Dppc::new(&k2000(), &sw);
+        let mut h = vec![0.0; m.history_len()];
+        let mut s = [0.0; 6];
+        let mut strain = [0.0; 6];
+        let (mut work, mut dissipated) = (0.0, 0.0);
+        let legs: [(Sym6, usize); 3] = [
+            ([1e-3, -2e-4, -2e-4, 5e-4, 0.0, 0.0], 4000),
+            ([-1.5e-3, 0.0, 0.0, -5e-4, 3e-4, 0.0], 4000),
+            ([4e-3, 1e-3, 0.0, 0.0, 0.0, 1e-3], 4000),
         ];
-        let de = compliance(m.lambda, m.mu, &ds);
-        let dp = [0, 1, 2, 3, 4, 5].map(|k| deps[k] - de[k]);
-        plastic_work += ddot(&s, &dp);
+        for (total, n) in legs {
+            let deps = total.map(|v| v / n as f64);
+            for _ in 0..n {
+                for k in 0..6 {
+                    strain[k] += deps[k];
+                }
+                let s0 = s;
+                dissipated += m.update(&mut s, &mut h, &step(deps, strain));
+                let mid = [0, 1, 2, 3, 4, 5].map(|k| 0.5 * (s0[k] + s[k]));
+                work += ddot(&mid, &deps);
+            }
+        }
+        let stored = 0.5 * ddot(&s, &compliance(m.lambda, m.mu, &m.effective_stress(&h)));
+        assert!(
+            dissipated > 0.5 * work,
+            "the path is mostly inelastic: {dissipated} of {work}"
+        );
+        assert!(
+            (work - stored - dissipated).abs() < 2e-3 * work,
+            "{sw:?}: work {work}, stored {stored}, dissipated {dissipated}"
+        );
+        if sw.tension.is_some() {
+            assert!(m.report(&h).damage_tension > 0.5);
+        }
     }
-    assert!(total > 0.0);
-    assert!(
-        (total - plastic_work).abs() < 1e-3 * plastic_work,
-        "{total} vs {plastic_work}"
-    );
 }
