@@ -235,7 +235,7 @@ impl Point {
             (DVector::from_iterator(n, idx.iter().map(|&k| t.0[k])), t)
         };
         let (mut r, mut state) = residual(&x);
-        let scale_eps = deps.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(1e-9);
+        let scale_eps = deps.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(1e-6);
         for _ in 0..60 {
             if r.amax() <= tol {
                 break;

@@ -247,3 +247,92 @@ pub fn build(instance: &MaterialInstance, switches: &Model) -> Box<dyn Material>
         )),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rcsph_exchange::scene::{DppcSpec, MaterialSpec};
+
+    fn concrete() -> DppcSpec {
+        DppcSpec {
+            density: 2350.0,
+            youngs_modulus: 20.5e9,
+            poisson_ratio: 0.17,
+            compressive_strength: 31.68e6,
+            tensile_strength: 3.16e6,
+            fracture_energy: 50.0,
+            hardening_modulus: 0.0,
+            cap_factor: 2.5,
+            cap_initial: 1.25,
+        }
+    }
+
+    #[test]
+    fn check_names_the_offending_key() {
+        assert_eq!(check(&MaterialSpec::Dppc(concrete())), Ok(()));
+        let key = |spec: DppcSpec| check(&MaterialSpec::Dppc(spec)).unwrap_err().key;
+        assert_eq!(
+            key(DppcSpec {
+                cap_initial: 2.5,
+                ..concrete()
+            }),
+            "cap_initial"
+        );
+        assert_eq!(
+            key(DppcSpec {
+                poisson_ratio: 0.5,
+                ..concrete()
+            }),
+            "poisson_ratio"
+        );
+        assert_eq!(
+            key(DppcSpec {
+                tensile_strength: 40e6,
+                ..concrete()
+            }),
+            "tensile_strength"
+        );
+        assert_eq!(
+            key(DppcSpec {
+                fracture_energy: f64::NAN,
+                ..concrete()
+            }),
+            "fracture_energy"
+        );
+        assert_eq!(
+            key(DppcSpec {
+                hardening_modulus: -1.0,
+                ..concrete()
+            }),
+            "hardening_modulus"
+        );
+    }
+
+    #[test]
+    fn build_honours_the_switches() {
+        let inst = MaterialInstance {
+            name: "c".into(),
+            spec: MaterialSpec::Dppc(concrete()),
+            scale: 1.0,
+        };
+        let all = build(&inst, &Model::default());
+        let off = Model {
+            cap: false,
+            compression_damage: false,
+            tension_damage: rcsph_exchange::scene::TensionDamage::Off,
+            ..Model::default()
+        };
+        assert_eq!(all.history_len(), 13);
+        assert_eq!(build(&inst, &off).history_len(), 7);
+        // Scale multiplies stiffness and density (P-wave speed unchanged).
+        let scaled = build(
+            &MaterialInstance {
+                scale: 2.0,
+                ..inst.clone()
+            },
+            &off,
+        );
+        assert!((scaled.p_wave_modulus() / all.p_wave_modulus() - 2.0).abs() < 1e-12);
+        assert!((scaled.density() / all.density() - 2.0).abs() < 1e-12);
+    }
+}
