@@ -28,6 +28,9 @@ impl Material for Elastic {
     fn p_wave_modulus(&self) -> f64 {
         self.lambda + 2.0 * self.mu
     }
+    fn stored_energy(&self, stress: &Sym6, _history: &[f64]) -> f64 {
+        0.5 * rcsph_exchange::tensor::ddot(stress, &super::compliance(self.lambda, self.mu, stress))
+    }
     fn update(&self, stress: &mut Sym6, _history: &mut [f64], step: &StrainStep) -> f64 {
         let rotated = rotate(stress, &step.spin);
         let inc = hooke(self.lambda, self.mu, &step.deps);
@@ -55,5 +58,8 @@ mod tests {
         };
         m.update(&mut s, &mut [], &step);
         assert!((s[0] / 1e-4 - m.p_wave_modulus()).abs() < 1e-3);
+        // Stored energy of uniaxial strain: M eps^2 / 2.
+        let want = 0.5 * m.p_wave_modulus() * 1e-8;
+        assert!((m.stored_energy(&s, &[]) - want).abs() < 1e-9 * want);
     }
 }

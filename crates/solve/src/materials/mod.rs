@@ -62,6 +62,13 @@ pub trait Material: Send + Sync + std::fmt::Debug {
     fn volumetric_plastic_strain(&self, _history: &[f64]) -> f64 {
         0.0
     }
+    /// Recoverable (elastic) energy per unit volume of a particle in this state, J/m^3: what an
+    /// energy balance counts as internal energy next to the dissipated energy that `update`
+    /// returns. Every model of this module overrides it (NaN by default, so that a model that
+    /// forgot shows up in the balance instead of silently counting 0).
+    fn stored_energy(&self, _stress: &Sym6, _history: &[f64]) -> f64 {
+        f64::NAN
+    }
 }
 
 /// Jaumann co-rotation of a symmetric tensor: `t + W t - t W` for the spin increment `W dt`.

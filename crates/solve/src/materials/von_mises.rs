@@ -63,6 +63,9 @@ impl Material for VonMises {
     fn p_wave_modulus(&self) -> f64 {
         self.lambda + 2.0 * self.mu
     }
+    fn stored_energy(&self, stress: &Sym6, _history: &[f64]) -> f64 {
+        0.5 * rcsph_exchange::tensor::ddot(stress, &super::compliance(self.lambda, self.mu, stress))
+    }
     fn history_len(&self) -> usize {
         1
     }
@@ -148,6 +151,33 @@ mod tests {
         assert!(
             dissipated > 0.9 * 366e6 * h[0] && dissipated < 1.1 * m.flow_stress(&h) * h[0],
             "{dissipated}"
+        );
+    }
+
+    #[test]
+    fn stress_work_is_stored_plus_dissipated_energy() {
+        // Cyclic shear with tension: elastic, plastic and reverse-plastic steps.
+        let m = steel();
+        let mut s = [0.0; 6];
+        let mut h = [0.0];
+        let (mut work, mut dissipated) = (0.0, 0.0);
+        for (total, n) in [
+            ([3e-3, 0.0, 0.0, 4e-3, 0.0, 0.0], 2000),
+            ([-5e-3, 1e-3, 0.0, -6e-3, 2e-3, 0.0], 2000),
+        ] {
+            let deps = total.map(|v: f64| v / n as f64);
+            for _ in 0..n {
+                let s0 = s;
+                dissipated += m.update(&mut s, &mut h, &step(deps));
+                let mid = [0, 1, 2, 3, 4, 5].map(|k| 0.5 * (s0[k] + s[k]));
+                work += rcsph_exchange::tensor::ddot(&mid, &deps);
+            }
+        }
+        let stored = m.stored_energy(&s, &h);
+        assert!(dissipated > 0.5 * work);
+        assert!(
+            (work - stored - dissipated).abs() < 1e-3 * work,
+            "{work} {stored} {dissipated}"
         );
     }
 

@@ -301,6 +301,12 @@ impl Material for Dppc {
     fn p_wave_modulus(&self) -> f64 {
         self.lambda + 2.0 * self.mu
     }
+    /// `sigma : C^-1 : sigma_bar / 2`: the elastic energy of the effective stress under the
+    /// damage (what unloading at fixed damage would give back); 0 once crushed.
+    fn stored_energy(&self, stress: &Sym6, h: &[f64]) -> f64 {
+        let eps_e = compliance(self.lambda, self.mu, &self.effective_stress(h));
+        0.5 * rcsph_exchange::tensor::ddot(stress, &eps_e)
+    }
     fn history_len(&self) -> usize {
         self.layout.len
     }

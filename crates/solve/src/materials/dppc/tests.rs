@@ -333,7 +333,7 @@ fn stress_work_is_stored_plus_dissipated_energy() {
                 work += ddot(&mid, &deps);
             }
         }
-        let stored = 0.5 * ddot(&s, &compliance(m.lambda, m.mu, &m.effective_stress(&h)));
+        let stored = m.stored_energy(&s, &h);
         assert!(
             dissipated > 0.5 * work,
             "the path is mostly inelastic: {dissipated} of {work}"
