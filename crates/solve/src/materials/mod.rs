@@ -6,7 +6,9 @@
 //! lives in a per-particle slice of `history_len()` numbers that the model alone reads and writes;
 //! a model that needs none (elastic) stores none.
 
+pub mod dppc;
 pub mod elastic;
+pub mod von_mises;
 
 use nalgebra::Matrix3;
 use rcsph_exchange::tensor::Sym6;
@@ -55,6 +57,18 @@ pub trait Material: Send + Sync + std::fmt::Debug {
     fn report(&self, _history: &[f64]) -> PointReport {
         PointReport::default()
     }
+    /// Volumetric plastic strain `tr(eps^p)` where the model tracks it (the capped concrete),
+    /// else 0. Output only (the material-point CSV).
+    fn volumetric_plastic_strain(&self, _history: &[f64]) -> f64 {
+        0.0
+    }
+    /// Recoverable (elastic) energy per unit volume of a particle in this state, J/m^3: what an
+    /// energy balance counts as internal energy next to the dissipated energy that `update`
+    /// returns. Every model of this module overrides it (NaN by default, so that a model that
+    /// forgot shows up in the balance instead of silently counting 0).
+    fn stored_energy(&self, _stress: &Sym6, _history: &[f64]) -> f64 {
+        f64::NAN
+    }
 }
 
 /// Jaumann co-rotation of a symmetric tensor: `t + W t - t W` for the spin increment `W dt`.
@@ -91,9 +105,122 @@ pub fn hooke(lambda: f64, mu: f64, de: &Sym6) -> Sym6 {
     ]
 }
 
-/// Builds the model for one material instance (its `scale` multiplies stiffness, strength and
-/// density) under the scene's `[model]` switches.
-pub fn build(instance: &MaterialInstance, _switches: &Model) -> Box<dyn Material> {
+/// Elastic strain `C^-1 : sigma` of a stress under isotropic elasticity.
+pub fn compliance(lambda: f64, mu: f64, sigma: &Sym6) -> Sym6 {
+    let tr = sigma[0] + sigma[1] + sigma[2];
+    let vol = lambda / (3.0 * lambda + 2.0 * mu) * tr;
+    let c = 0.5 / mu;
+    [
+        c * (sigma[0] - vol),
+        c * (sigma[1] - vol),
+        c * (sigma[2] - vol),
+        c * sigma[3],
+        c * sigma[4],
+        c * sigma[5],
+    ]
+}
+
+/// Energy dissipated by one inelastic step, per unit volume, in the backward-Euler reading of
+/// the dissipation rate `sigma : deps^p - psi_bar dphi`: the plastic work `stress : deps_p` at
+/// the end of the step, plus the elastic energy that damage growth released,
+/// `(undamaged_stress - stress) : eps_e / 2`, where `undamaged_stress` is the end-of-step stress
+/// under the damage of the start of the step and `eps_e` the end-of-step elastic strain. Both
+/// terms are non-negative for associated flow on a convex surface and for growing damage, in
+/// steps of any size. For small steps, stress work = change of stored energy + this.
+pub fn dissipation(stress: &Sym6, deps_p: &Sym6, undamaged_stress: &Sym6, eps_e: &Sym6) -> f64 {
+    use rcsph_exchange::tensor::ddot;
+    let released = [0, 1, 2, 3, 4, 5].map(|k| undamaged_stress[k] - stress[k]);
+    ddot(stress, deps_p) + 0.5 * ddot(&released, eps_e)
+}
+
+/// A material parameter outside its valid range.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("key `{key}` = {value}: {expected}")]
+pub struct ParameterError {
+    pub key: &'static str,
+    pub value: f64,
+    pub expected: &'static str,
+}
+
+/// Checks the parameters of a material spec that [`build`] relies on (positive moduli and
+/// strengths, `0 <= nu < 0.5`, `st < sc`, `cap_initial < cap_factor`). The key is relative to the
+/// material's table.
+pub fn check(spec: &rcsph_exchange::scene::MaterialSpec) -> Result<(), ParameterError> {
+    use rcsph_exchange::scene::MaterialSpec;
+    let positive = |key: &'static str, v: f64| {
+        if v.is_finite() && v > 0.0 {
+            Ok(())
+        } else {
+            Err(ParameterError {
+                key,
+                value: v,
+                expected: "expected a finite number > 0",
+            })
+        }
+    };
+    let non_negative = |key: &'static str, v: f64| {
+        if v.is_finite() && v >= 0.0 {
+            Ok(())
+        } else {
+            Err(ParameterError {
+                key,
+                value: v,
+                expected: "expected a finite number >= 0",
+            })
+        }
+    };
+    positive("density", spec.density())?;
+    positive("youngs_modulus", spec.youngs_modulus())?;
+    let nu = spec.poisson_ratio();
+    if !(nu.is_finite() && (0.0..0.5).contains(&nu)) {
+        return Err(ParameterError {
+            key: "poisson_ratio",
+            value: nu,
+            expected: "expected 0 <= nu < 0.5",
+        });
+    }
+    match spec {
+        MaterialSpec::Elastic(_) => {}
+        MaterialSpec::VonMises(m) => {
+            positive("yield_stress", m.yield_stress)?;
+            if let Some(h) = m.hardening_modulus {
+                non_negative("hardening_modulus", h)?;
+            }
+        }
+        MaterialSpec::Dppc(m) => {
+            positive("compressive_strength", m.compressive_strength)?;
+            positive("tensile_strength", m.tensile_strength)?;
+            if m.tensile_strength >= m.compressive_strength {
+                return Err(ParameterError {
+                    key: "tensile_strength",
+                    value: m.tensile_strength,
+                    expected: "expected less than compressive_strength (the cone needs alpha > 0)",
+                });
+            }
+            positive("fracture_energy", m.fracture_energy)?;
+            non_negative("hardening_modulus", m.hardening_modulus)?;
+            positive("cap_initial", m.cap_initial)?;
+            positive("cap_factor", m.cap_factor)?;
+            if m.cap_initial >= m.cap_factor {
+                return Err(ParameterError {
+                    key: "cap_initial",
+                    value: m.cap_initial,
+                    expected: "expected less than cap_factor (the cap must harden outwards)",
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Builds the model for one material instance under the scene's `[model]` switches.
+///
+/// `scale` multiplies every quantity with the units of stress (E, strengths, hardening moduli),
+/// the density and the fracture energy, and leaves nu alone. Every stress-strain curve is then
+/// the unscaled one with its stress axis stretched by `scale`: the strains at the tensile peak
+/// `st/E`, at the end of softening `2 G_f/(st dx)` and of crushing `(E/sc)/10000` are unchanged,
+/// and so are the wave speeds. The spec is assumed to pass [`check`].
+pub fn build(instance: &MaterialInstance, switches: &Model) -> Box<dyn Material> {
     use rcsph_exchange::scene::MaterialSpec;
     let s = instance.scale;
     match &instance.spec {
@@ -102,11 +229,117 @@ pub fn build(instance: &MaterialInstance, _switches: &Model) -> Box<dyn Material
             m.youngs_modulus * s,
             m.poisson_ratio,
         )),
-        // Concrete and steel arrive with issue 4; until then they run elastic.
-        other => Box::new(elastic::Elastic::new(
-            other.density() * s,
-            other.youngs_modulus() * s,
-            other.poisson_ratio(),
+        MaterialSpec::VonMises(m) => {
+            Box::new(von_mises::VonMises::new(&von_mises::VonMisesParams {
+                density: m.density * s,
+                youngs_modulus: m.youngs_modulus * s,
+                poisson_ratio: m.poisson_ratio,
+                yield_stress: m.yield_stress * s,
+                hardening_modulus: m.hardening_modulus.unwrap_or(m.youngs_modulus / 100.0) * s,
+            }))
+        }
+        MaterialSpec::Dppc(m) => Box::new(dppc::Dppc::new(
+            &dppc::DppcParams {
+                density: m.density * s,
+                youngs_modulus: m.youngs_modulus * s,
+                poisson_ratio: m.poisson_ratio,
+                compressive_strength: m.compressive_strength * s,
+                tensile_strength: m.tensile_strength * s,
+                fracture_energy: m.fracture_energy * s,
+                hardening_modulus: m.hardening_modulus * s,
+                cap_factor: m.cap_factor,
+                cap_initial: m.cap_initial,
+            },
+            &dppc::Switches::from_model(switches),
         )),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rcsph_exchange::scene::{DppcSpec, MaterialSpec};
+
+    fn concrete() -> DppcSpec {
+        DppcSpec {
+            density: 2350.0,
+            youngs_modulus: 20.5e9,
+            poisson_ratio: 0.17,
+            compressive_strength: 31.68e6,
+            tensile_strength: 3.16e6,
+            fracture_energy: 50.0,
+            hardening_modulus: 0.0,
+            cap_factor: 2.5,
+            cap_initial: 1.25,
+        }
+    }
+
+    #[test]
+    fn check_names_the_offending_key() {
+        assert_eq!(check(&MaterialSpec::Dppc(concrete())), Ok(()));
+        let key = |spec: DppcSpec| check(&MaterialSpec::Dppc(spec)).unwrap_err().key;
+        assert_eq!(
+            key(DppcSpec {
+                cap_initial: 2.5,
+                ..concrete()
+            }),
+            "cap_initial"
+        );
+        assert_eq!(
+            key(DppcSpec {
+                poisson_ratio: 0.5,
+                ..concrete()
+            }),
+            "poisson_ratio"
+        );
+        assert_eq!(
+            key(DppcSpec {
+                tensile_strength: 40e6,
+                ..concrete()
+            }),
+            "tensile_strength"
+        );
+        assert_eq!(
+            key(DppcSpec {
+                fracture_energy: f64::NAN,
+                ..concrete()
+            }),
+            "fracture_energy"
+        );
+        assert_eq!(
+            key(DppcSpec {
+                hardening_modulus: -1.0,
+                ..concrete()
+            }),
+            "hardening_modulus"
+        );
+    }
+
+    #[test]
+    fn build_honours_the_switches() {
+        let inst = MaterialInstance {
+            name: "c".into(),
+            spec: MaterialSpec::Dppc(concrete()),
+            scale: 1.0,
+        };
+        let all = build(&inst, &Model::default());
+        let off = Model {
+            cap: false,
+            compression_damage: false,
+            tension_damage: rcsph_exchange::scene::TensionDamage::Off,
+            ..Model::default()
+        };
+        assert_eq!(all.history_len(), 13);
+        assert_eq!(build(&inst, &off).history_len(), 7);
+        // Scale multiplies stiffness and density (P-wave speed unchanged).
+        let scaled = build(
+            &MaterialInstance {
+                scale: 2.0,
+                ..inst.clone()
+            },
+            &off,
+        );
+        assert!((scaled.p_wave_modulus() / all.p_wave_modulus() - 2.0).abs() < 1e-12);
+        assert!((scaled.density() / all.density() - 2.0).abs() < 1e-12);
     }
 }
