@@ -52,6 +52,8 @@ impl Tag {
 pub struct MaterialInstance {
     /// Scene material name, e.g. `steel`.
     pub name: String,
+    /// Stored as its TOML text (see `as_toml`).
+    #[serde(with = "as_toml")]
     pub spec: MaterialSpec,
     pub scale: f64,
 }
@@ -74,6 +76,8 @@ impl MaterialInstance {
 pub struct ParticleSet {
     /// The scene after prep resolved it (defaults filled, symmetry shorthand expanded into
     /// `symmetry_planes`, beam supports and impactor placed).
+    /// Stored as its TOML text (see `as_toml`).
+    #[serde(with = "as_toml")]
     pub scene: Scene,
     pub materials: Vec<MaterialInstance>,
     pub position: Vec<[f64; 3]>,
@@ -88,6 +92,22 @@ pub struct ParticleSet {
 }
 
 pub const NO_CLAMP: u16 = u16::MAX;
+
+/// Serializes a scene (or a material spec) as its TOML text, exact since TOML floats
+/// round-trip bit for bit. Their internally tagged enums and optional keys need a
+/// self-describing format, which bincode is not.
+mod as_toml {
+    use serde::{de::DeserializeOwned, Deserialize, Deserializer, Serialize, Serializer};
+
+    pub fn serialize<T: Serialize, S: Serializer>(value: &T, s: S) -> Result<S::Ok, S::Error> {
+        let text = toml::to_string(value).map_err(|e| serde::ser::Error::custom(format!("embedded TOML: {e}")))?;
+        s.serialize_str(&text)
+    }
+    pub fn deserialize<'de, T: DeserializeOwned, D: Deserializer<'de>>(d: D) -> Result<T, D::Error> {
+        let text = String::deserialize(d)?;
+        toml::from_str(&text).map_err(|e| serde::de::Error::custom(format!("embedded TOML: {e}")))
+    }
+}
 
 impl ParticleSet {
     pub fn len(&self) -> usize {

@@ -31,7 +31,13 @@ struct Cli {
 }
 
 fn run(cli: &Cli) -> Result<String, String> {
-    let scene = Scene::from_file(&cli.scene, &cli.set).map_err(|e| e.to_string())?;
+    let scene = Scene::from_file(&cli.scene, &cli.set).map_err(|mut e| {
+        // An override error happened on the command line, for this scene file.
+        if e.file == "--set" {
+            e.file = format!("{} (--set)", cli.scene.display());
+        }
+        e.to_string()
+    })?;
     let label = cli.scene.display().to_string();
     let prepared = rcsph_prep::prepare(&scene, &label).map_err(|e| e.to_string())?;
     let set = &prepared.set;
@@ -66,7 +72,8 @@ fn main() -> ExitCode {
             ExitCode::SUCCESS
         }
         Err(msg) => {
-            eprintln!("rcsph-prep: error: {msg}");
+            // One message, one line (the TOML parser's own messages span two).
+            eprintln!("rcsph-prep: error: {}", msg.trim().replace('\n', "; "));
             ExitCode::from(2)
         }
     }

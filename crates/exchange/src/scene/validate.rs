@@ -18,6 +18,49 @@ struct Checker<'a> {
 
 type R = Result<(), SceneError>;
 
+/// A derived number with six significant digits: 0.0685, not 0.06849999999999999.
+fn num(v: f64) -> String {
+    format!("{v:.5e}")
+        .parse::<f64>()
+        .map_or_else(|_| v.to_string(), |r| r.to_string())
+}
+
+/// Rewrites long floats in a message (derived limits such as 0.06849999999999999) with six
+/// significant digits, so a message reads as a person would write it.
+fn tidy(text: &str) -> String {
+    let c: Vec<char> = text.chars().collect();
+    let mut out = String::with_capacity(text.len());
+    let mut i = 0;
+    while i < c.len() {
+        if c[i].is_ascii_digit() && (i == 0 || !(c[i - 1].is_alphanumeric() || c[i - 1] == '_')) {
+            let start = i;
+            while i < c.len() && (c[i].is_ascii_digit() || c[i] == '.') {
+                i += 1;
+            }
+            if i + 1 < c.len() && c[i] == 'e' && (c[i + 1].is_ascii_digit() || c[i + 1] == '-') {
+                i += 2;
+                while i < c.len() && c[i].is_ascii_digit() {
+                    i += 1;
+                }
+            }
+            let tok: String = c[start..i].iter().collect();
+            let digits = tok
+                .chars()
+                .take_while(|&ch| ch != 'e')
+                .filter(|ch| ch.is_ascii_digit())
+                .count();
+            match tok.parse::<f64>() {
+                Ok(v) if digits > 9 && tok.contains('.') => out.push_str(&num(v)),
+                _ => out.push_str(&tok),
+            }
+        } else {
+            out.push(c[i]);
+            i += 1;
+        }
+    }
+    out
+}
+
 fn fmt3(v: &[f64]) -> String {
     let parts: Vec<String> = v.iter().map(|x| x.to_string()).collect();
     format!("[{}]", parts.join(", "))
@@ -25,7 +68,7 @@ fn fmt3(v: &[f64]) -> String {
 
 impl Checker<'_> {
     fn err(&self, key: &str, value: impl ToString, expected: impl Into<String>) -> SceneError {
-        SceneError::new(self.label, key, value.to_string(), expected)
+        SceneError::new(self.label, key, value.to_string(), tidy(&expected.into()))
     }
     fn positive(&self, key: &str, v: f64) -> R {
         if v.is_finite() && v > 0.0 {
@@ -534,4 +577,22 @@ pub fn validate(scene: &Scene, label: &str) -> Result<(), SceneError> {
     }
     c.rigid()?;
     c.size()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::tidy;
+
+    #[test]
+    fn long_floats_in_messages_are_shortened() {
+        assert_eq!(
+            tidy("expected |y| <= 0.06849999999999999 (w/2)"),
+            "expected |y| <= 0.0685 (w/2)"
+        );
+        assert_eq!(tidy("axis 0.0020000000000000018 from"), "axis 0.002 from");
+        assert_eq!(
+            tidy("beam.bars[2] at 0.035 and 2.5e-3, x1 1e10"),
+            "beam.bars[2] at 0.035 and 2.5e-3, x1 1e10"
+        );
+    }
 }
