@@ -122,14 +122,8 @@ pub fn render(p: &Prepared) -> String {
         );
         let _ = writeln!(
             w,
-            "  {:<22} {:>6} {:>5} {:>8}   {:<34} {:<34} {}",
-            "bar",
-            "D (mm)",
-            "n",
-            "scale",
-            "E A: lattice / real",
-            "fy A: lattice / real",
-            "mass: lattice / real"
+            "  {:<22} {:>6} {:>5} {:>8}   {:<34} {:<34} mass: lattice / real",
+            "bar", "D (mm)", "n", "scale", "E A: lattice / real", "fy A: lattice / real",
         );
         let line = |w: &mut String,
                     label: &str,

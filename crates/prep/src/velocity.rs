@@ -117,7 +117,8 @@ impl Default for Evaluator {
 impl Evaluator {
     pub fn new() -> Self {
         let mut ctx = HashMapContext::<DefaultNumericTypes>::new();
-        let unary: [(&str, fn(f64) -> f64); 10] = [
+        type Unary = (&'static str, fn(f64) -> f64);
+        let unary: [Unary; 10] = [
             ("sin", f64::sin),
             ("cos", f64::cos),
             ("tan", f64::tan),
@@ -174,6 +175,8 @@ mod tests {
     fn integer_literals_divide_as_reals() {
         assert_eq!(at("1/2", [0.0; 3]), 0.5);
         assert_eq!(at("3/2*x", [2.0, 0.0, 0.0]), 3.0);
+        assert_eq!(at("x^2", [3.0, 0.0, 0.0]), 9.0);
+        assert_eq!(at("if(x > 0, 1, -1)", [-0.5, 0.0, 0.0]), -1.0);
         assert_eq!(floatify("x2+1"), "x2+1.0");
         assert_eq!(
             floatify("2*x + 1.5e-3 - 3e2 + 4."),
