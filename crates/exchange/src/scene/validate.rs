@@ -492,6 +492,13 @@ impl Checker<'_> {
                 }
             }
         }
+        if s.clamps.len() >= u16::MAX as usize {
+            return Err(self.err(
+                "clamps",
+                s.clamps.len(),
+                format!("at most {} clamps", u16::MAX - 1),
+            ));
+        }
         for (i, c) in s.clamps.iter().enumerate() {
             self.finite(&format!("clamps[{i}].min"), &c.min)?;
             self.finite(&format!("clamps[{i}].max"), &c.max)?;
