@@ -128,13 +128,14 @@ pub fn build(b: &Beam, scene: &Scene, draft: &mut Draft, label: &str) -> Result<
             let hi = |s: &[(usize, usize)]| s.iter().map(|p| p.1).max().unwrap_or(0);
             let (y_lo, y_hi, z_lo, z_hi) = (lo(&left), hi(&right), lo(&bottom), hi(&top));
             // Interior slices: strictly between the legs across (fall back to the whole run).
-            let interior = |a: usize, b: usize, full: (usize, usize), c: &[f64]| {
-                if a + 1 < b {
-                    (c[a + 1], c[b - 1])
-                } else {
-                    (c[full.0], c[full.1])
-                }
-            };
+            let interior =
+                |last_before: usize, first_after: usize, run: (usize, usize), c: &[f64]| {
+                    if last_before + 1 < first_after {
+                        (c[last_before + 1], c[first_after - 1])
+                    } else {
+                        (c[run.0], c[run.1])
+                    }
+                };
             let y_in = interior(hi(&left), lo(&right), (y_lo, y_hi), &ys);
             let z_in = interior(hi(&bottom), lo(&top), (z_lo, z_hi), &zs);
             let mut legs = Vec::new();

@@ -50,7 +50,6 @@ pub fn prepare(scene: &Scene, label: &str) -> Result<Prepared, SceneError> {
         notes.extend(built.notes);
         rebars = built.rebars;
     }
-    let beam_end = draft.len();
     for (i, body) in resolved.bodies.iter().enumerate() {
         nominal_mass += resolved.materials[&body.material].density() * lattice::volume(&body.shape);
         let first = draft.len();
@@ -69,7 +68,7 @@ pub fn prepare(scene: &Scene, label: &str) -> Result<Prepared, SceneError> {
         for (p, v) in points.into_iter().zip(vel) {
             draft.push(p, v, mat, Tag::Body);
         }
-        check_overlap(&resolved, &draft, i, first, beam_end, label)?;
+        check_overlap(&resolved, &draft, i, first, label)?;
     }
     tag_clamps(&resolved, &mut draft);
     let full = draft.finish(resolved.clone());
@@ -125,7 +124,6 @@ fn check_overlap(
     draft: &Draft,
     i: usize,
     first: usize,
-    beam_end: usize,
     label: &str,
 ) -> Result<(), SceneError> {
     let dx = scene.numerics.dx;
@@ -144,7 +142,6 @@ fn check_overlap(
             ));
         }
     }
-    let _ = beam_end;
     for (j, other) in scene.bodies[..i].iter().enumerate() {
         if let Some(p) = mine.iter().find(|p| lattice::contains(&other.shape, p, dx)) {
             return Err(SceneError::new(
