@@ -58,3 +58,32 @@ pub fn resolve(scene: &Scene) -> Scene {
     }
     s
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shorthand_planes_are_added_once() {
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../workflows/k2000-4.4.toml");
+        let mut scene = Scene::from_file(&path, &["model.symmetry=quarter".into()]).unwrap();
+        // An explicit plane equal to one the shorthand implies is not doubled.
+        scene.symmetry_planes.push(SymmetryPlane {
+            axis: Axis::X,
+            at: 0.0,
+            keep: Side::Positive,
+        });
+        let once = resolve(&scene);
+        assert_eq!(once.symmetry_planes.len(), 2);
+        assert_eq!(resolve(&once), once, "resolving is idempotent");
+        assert_eq!(
+            once.impactor.as_ref().unwrap().position,
+            Some([0.0, 0.0, 0.25])
+        );
+        assert_eq!(
+            once.supports, scene.supports,
+            "given supports are kept as they are"
+        );
+    }
+}
