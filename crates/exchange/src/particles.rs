@@ -106,10 +106,13 @@ mod as_toml {
     use serde::{de::DeserializeOwned, Deserialize, Deserializer, Serialize, Serializer};
 
     pub fn serialize<T: Serialize, S: Serializer>(value: &T, s: S) -> Result<S::Ok, S::Error> {
-        let text = toml::to_string(value).map_err(|e| serde::ser::Error::custom(format!("embedded TOML: {e}")))?;
+        let text = toml::to_string(value)
+            .map_err(|e| serde::ser::Error::custom(format!("embedded TOML: {e}")))?;
         s.serialize_str(&text)
     }
-    pub fn deserialize<'de, T: DeserializeOwned, D: Deserializer<'de>>(d: D) -> Result<T, D::Error> {
+    pub fn deserialize<'de, T: DeserializeOwned, D: Deserializer<'de>>(
+        d: D,
+    ) -> Result<T, D::Error> {
         let text = String::deserialize(d)?;
         toml::from_str(&text).map_err(|e| serde::de::Error::custom(format!("embedded TOML: {e}")))
     }

@@ -15,13 +15,19 @@ fn particle_set_with_scene_round_trips_exactly() {
         .materials
         .iter()
         .enumerate()
-        .map(|(i, (name, spec))| MaterialInstance { name: name.clone(), spec: spec.clone(), scale: 1.0 + i as f64 / 3.0 })
+        .map(|(i, (name, spec))| MaterialInstance {
+            name: name.clone(),
+            spec: spec.clone(),
+            scale: 1.0 + i as f64 / 3.0,
+        })
         .collect();
     let n = 7;
     let set = ParticleSet {
         scene,
         materials,
-        position: (0..n).map(|i| [i as f64 * 0.1, -1.0 / 3.0, 1e-300]).collect(),
+        position: (0..n)
+            .map(|i| [i as f64 * 0.1, -1.0 / 3.0, 1e-300])
+            .collect(),
         velocity: vec![[0.0, 0.0, -4.4]; n],
         volume: vec![1e-6; n],
         mass: vec![2350e-6; n],
