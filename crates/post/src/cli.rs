@@ -1,0 +1,107 @@
+//! The command line: `rcsph-post RUNDIR [--levels ..] [--frames ..]` and
+//! `rcsph-post compare RUN... -o FIG.png`. Parses, runs, prints what was written, and turns
+//! errors into a message on stderr and the exit status of [`PostError::exit_code`].
+
+use crate::compare::compare;
+use crate::cracks::Levels;
+use crate::error::PostError;
+use crate::pipeline::{post_run, FrameSelection, PostOptions};
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+
+#[derive(Debug, Parser)]
+#[command(
+    name = "rcsph-post",
+    version,
+    about = "Post-process an rcsph-solve run: VTU frames and series.pvd, crack maps, history plots.",
+    args_conflicts_with_subcommands = true,
+    subcommand_negates_reqs = true
+)]
+pub struct Cli {
+    /// Run directory written by rcsph-solve (history.csv, frames/).
+    #[arg(required = true)]
+    pub rundir: Option<PathBuf>,
+    /// Crack levels as strains (not microstrain), increasing; the paper uses 0.005,0.010 for
+    /// K2000 and 0.004,0.008,0.011 for S800.
+    #[arg(long, value_parser = Levels::parse, default_value = "0.004,0.008,0.011")]
+    pub levels: Levels,
+    /// Frames to convert to VTU: all, last, or a comma list of times in seconds (nearest frame).
+    #[arg(long, value_parser = FrameSelection::parse, default_value = "all")]
+    pub frames: FrameSelection,
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Overlay the mid-span deflection histories of several runs; writes FIG.png and FIG.csv.
+    Compare {
+        /// Run directories (only their history.csv is read).
+        #[arg(required = true)]
+        runs: Vec<PathBuf>,
+        /// Output figure (.png); the CSV of peak values goes next to it with the same stem.
+        #[arg(short = 'o', long = "output", required = true)]
+        output: PathBuf,
+    },
+}
+
+/// Runs the command line `args` (including the program name); returns the exit status.
+pub fn run<I, T>(args: I) -> i32
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    let cli = match Cli::try_parse_from(args) {
+        Ok(c) => c,
+        Err(e) => {
+            let _ = e.print();
+            return e.exit_code();
+        }
+    };
+    match execute(cli) {
+        Ok(()) => 0,
+        Err(e) => {
+            eprintln!("rcsph-post: error: {e}");
+            e.exit_code()
+        }
+    }
+}
+
+fn execute(cli: Cli) -> Result<(), PostError> {
+    match (cli.command, cli.rundir) {
+        (Some(Command::Compare { runs, output }), _) => {
+            let csv = compare(&runs, &output)?;
+            println!("wrote {}", output.display());
+            println!("wrote {}", csv.display());
+        }
+        (None, Some(rundir)) => {
+            let report = post_run(
+                &rundir,
+                &PostOptions {
+                    levels: cli.levels,
+                    frames: cli.frames,
+                },
+            )?;
+            println!("converted {} frame(s) to VTU", report.vtu_frames.len());
+            for s in &report.crack_maps {
+                let counts: Vec<String> = s
+                    .counts
+                    .iter()
+                    .enumerate()
+                    .map(|(k, c)| format!("level {k}: {c}"))
+                    .collect();
+                println!(
+                    "crack map, frame {} (t = {} s): {}",
+                    s.frame_index,
+                    s.time,
+                    counts.join(", ")
+                );
+            }
+            for f in &report.files {
+                println!("wrote {}", f.display());
+            }
+        }
+        (None, None) => return Err(PostError::Input("give a run directory (see --help)".into())),
+    }
+    Ok(())
+}

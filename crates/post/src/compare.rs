@@ -1,0 +1,97 @@
+//! `rcsph-post compare RUN... -o FIG.png`: mid-span histories of several runs on one chart, and
+//! a CSV beside the figure (same stem, `.csv`) of each run's peak deflection, time to peak,
+//! residual deflection (mean over the last 10% of the history's duration) and peak impact force.
+
+use crate::error::{PostError, Result};
+use crate::history::{self, col, History, Peaks};
+use crate::plots::{line_chart, Curve};
+use rcsph_exchange::frame::rundir;
+use std::path::{Path, PathBuf};
+
+/// Legend names for `runs`: the folder name, or the whole path where two folder names agree.
+pub fn run_labels(runs: &[PathBuf]) -> Vec<String> {
+    let short: Vec<String> = runs
+        .iter()
+        .map(|r| {
+            r.components().next_back().map_or_else(
+                || r.display().to_string(),
+                |c| c.as_os_str().to_string_lossy().into_owned(),
+            )
+        })
+        .collect();
+    short
+        .iter()
+        .zip(runs)
+        .map(|(s, r)| {
+            if short.iter().filter(|t| *t == s).count() > 1 {
+                r.display().to_string()
+            } else {
+                s.clone()
+            }
+        })
+        .collect()
+}
+
+/// Reads each run's history, draws the overlay to `fig` and writes the CSV; returns the CSV path.
+pub fn compare(runs: &[PathBuf], fig: &Path) -> Result<PathBuf> {
+    if fig
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .as_deref()
+        != Some("png")
+    {
+        return Err(PostError::input(fig, "the figure must be a .png file"));
+    }
+    let mut histories = Vec::with_capacity(runs.len());
+    for r in runs {
+        if !r.is_dir() {
+            return Err(PostError::input(r, "run directory does not exist"));
+        }
+        histories.push(History::read(&r.join(rundir::HISTORY))?);
+    }
+    let labels = run_labels(runs);
+    let curves: Vec<Curve> = histories
+        .iter()
+        .zip(&labels)
+        .map(|(h, l)| Curve {
+            label: l.clone(),
+            x: h.time().iter().map(|t| t * 1e3).collect(),
+            y: h.column(col::MIDSPAN).iter().map(|d| d * 1e3).collect(),
+        })
+        .collect();
+    if let Some(dir) = fig.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|e| PostError::output(dir, e))?;
+    }
+    line_chart(
+        fig,
+        "Mid-span deflection",
+        "time (ms)",
+        "mid-span deflection (mm, downward positive)",
+        &curves,
+    )?;
+    let mut csv = format!("{}\n", history::PEAKS_CSV_HEADER);
+    for (h, l) in histories.iter().zip(&labels) {
+        csv += &history::peaks_csv_row(l, &Peaks::of(h));
+        csv.push('\n');
+    }
+    let csv_path = fig.with_extension("csv");
+    rcsph_exchange::codec::write_atomic(&csv_path, csv.as_bytes())
+        .map_err(|e| PostError::output(&csv_path, e))?;
+    Ok(csv_path)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn labels_are_unique() {
+        let runs = [
+            PathBuf::from("a/coarse"),
+            PathBuf::from("b/fine"),
+            PathBuf::from("c/fine"),
+        ];
+        assert_eq!(run_labels(&runs), ["coarse", "b/fine", "c/fine"]);
+    }
+}

@@ -1,0 +1,178 @@
+//! Line charts: the three history plots of a run (mid-span deflection, forces, energy budget)
+//! and the shared drawing routine that `compare` uses as well.
+
+use crate::error::{PostError, Result};
+use crate::font::{ensure_registered, FAMILY};
+use crate::history::{col, History};
+use plotters::prelude::*;
+use std::path::{Path, PathBuf};
+
+/// Size of every line-chart PNG in pixels (width, height).
+pub const PLOT_SIZE: (u32, u32) = (1200, 800);
+
+/// Distinct line colours (the "tab10" set), cycled.
+pub fn line_color(i: usize) -> RGBColor {
+    const C: [RGBColor; 8] = [
+        RGBColor(31, 119, 180),
+        RGBColor(214, 39, 40),
+        RGBColor(44, 160, 44),
+        RGBColor(255, 127, 14),
+        RGBColor(148, 103, 189),
+        RGBColor(0, 0, 0),
+        RGBColor(140, 86, 75),
+        RGBColor(23, 190, 207),
+    ];
+    C[i % C.len()]
+}
+
+/// One curve: `x[k], y[k]` in plot units, with its legend label.
+pub struct Curve {
+    pub label: String,
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+}
+
+/// A range covering `values` with a 5% pad, never empty.
+fn padded_range(values: impl Iterator<Item = f64>, pad: bool) -> (f64, f64) {
+    let (lo, hi) = values
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(v), b.max(v))
+        });
+    if lo > hi {
+        return (0.0, 1.0);
+    }
+    let span = hi - lo;
+    if span <= 1e-12 * lo.abs().max(hi.abs()) || span == 0.0 {
+        let d = if lo == 0.0 { 1.0 } else { 0.1 * lo.abs() };
+        return (lo - d, hi + d);
+    }
+    let p = if pad { 0.05 * span } else { 0.0 };
+    (lo - p, hi + p)
+}
+
+/// Draws `curves` as lines into a [`PLOT_SIZE`] PNG with a title, axis labels and a legend.
+pub fn line_chart(
+    path: &Path,
+    title: &str,
+    x_desc: &str,
+    y_desc: &str,
+    curves: &[Curve],
+) -> Result<()> {
+    ensure_registered().map_err(PostError::Output)?;
+    let err =
+        |e: &dyn std::fmt::Display| PostError::output(path, format!("cannot draw the plot: {e}"));
+    let root = BitMapBackend::new(path, PLOT_SIZE).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| err(&e))?;
+    let (x0, x1) = padded_range(curves.iter().flat_map(|c| c.x.iter().copied()), false);
+    // Keep zero in view: deflections, forces and energies are read against it.
+    let (y0, y1) = padded_range(
+        curves.iter().flat_map(|c| c.y.iter().copied()).chain([0.0]),
+        true,
+    );
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, (FAMILY, 28))
+        .margin(20)
+        .x_label_area_size(60)
+        .y_label_area_size(90)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(|e| err(&e))?;
+    chart
+        .configure_mesh()
+        .x_desc(x_desc)
+        .y_desc(y_desc)
+        .label_style((FAMILY, 18))
+        .axis_desc_style((FAMILY, 22))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()
+        .map_err(|e| err(&e))?;
+    for (i, c) in curves.iter().enumerate() {
+        let color = line_color(i);
+        let points =
+            c.x.iter()
+                .zip(&c.y)
+                .filter(|(x, y)| x.is_finite() && y.is_finite())
+                .map(|(&x, &y)| (x, y));
+        chart
+            .draw_series(LineSeries::new(points, color.stroke_width(2)))
+            .map_err(|e| err(&e))?
+            .label(c.label.clone())
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 24, y)], color.stroke_width(3))
+            });
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK)
+        .label_font((FAMILY, 20))
+        .draw()
+        .map_err(|e| err(&e))?;
+    root.present().map_err(|e| err(&e))?;
+    Ok(())
+}
+
+fn scaled(v: &[f64], s: f64) -> Vec<f64> {
+    v.iter().map(|x| x * s).collect()
+}
+
+/// Writes `deflection.png`, `forces.png` and `energy.png` into `dir`; returns their paths.
+pub fn history_plots(h: &History, run_name: &str, dir: &Path) -> Result<Vec<PathBuf>> {
+    let t_ms = scaled(h.time(), 1e3);
+    let curve = |label: &str, name: &str, s: f64| Curve {
+        label: label.into(),
+        x: t_ms.clone(),
+        y: scaled(h.column(name), s),
+    };
+    let mut out = Vec::new();
+
+    let p = dir.join("deflection.png");
+    line_chart(
+        &p,
+        &format!("Mid-span deflection: {run_name}"),
+        "time (ms)",
+        "mid-span deflection (mm, downward positive)",
+        &[curve("mid-span deflection", col::MIDSPAN, 1e3)],
+    )?;
+    out.push(p);
+
+    let p = dir.join("forces.png");
+    line_chart(
+        &p,
+        &format!("Impact force and support reaction: {run_name}"),
+        "time (ms)",
+        "force (kN)",
+        &[
+            curve("impact force", col::IMPACT_FORCE, 1e-3),
+            curve("support reaction", col::SUPPORT_FORCE, 1e-3),
+        ],
+    )?;
+    out.push(p);
+
+    let p = dir.join("energy.png");
+    let parts = [
+        ("kinetic", col::KINETIC),
+        ("internal (elastic)", col::INTERNAL),
+        ("dissipated", col::DISSIPATED),
+        ("contact", col::CONTACT),
+    ];
+    let mut curves: Vec<Curve> = parts.iter().map(|&(l, n)| curve(l, n, 1.0)).collect();
+    let total = (0..h.rows())
+        .map(|k| parts.iter().map(|&(_, n)| h.column(n)[k]).sum())
+        .collect();
+    curves.push(Curve {
+        label: "total (sum of the above)".into(),
+        x: t_ms.clone(),
+        y: total,
+    });
+    line_chart(
+        &p,
+        &format!("Energy budget: {run_name}"),
+        "time (ms)",
+        "energy (J)",
+        &curves,
+    )?;
+    out.push(p);
+    Ok(out)
+}
