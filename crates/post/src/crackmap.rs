@@ -6,6 +6,7 @@
 use crate::cracks::{CrackState, Levels};
 use crate::error::{PostError, Result};
 use crate::font::{ensure_registered, FAMILY};
+use crate::plots::tick_decimals;
 use plotters::prelude::*;
 use rcsph_exchange::Frame;
 use std::path::Path;
@@ -139,9 +140,14 @@ pub fn draw(
         .y_label_area_size(ylab)
         .build_cartesian_2d(xc - hx..xc + hx, zc - hz..zc + hz)
         .map_err(|e| err(&e))?;
+    let (xd, zd) = (tick_decimals(x0, x1), tick_decimals(z0, z1));
+    let x_fmt = move |v: &f64| format!("{v:.xd$}");
+    let z_fmt = move |v: &f64| format!("{v:.zd$}");
     chart
         .configure_mesh()
         .disable_mesh()
+        .x_label_formatter(&x_fmt)
+        .y_label_formatter(&z_fmt)
         .x_desc("x (mm)")
         .y_desc("z (mm)")
         .label_style((FAMILY, 16))
@@ -209,7 +215,7 @@ pub fn draw(
         .draw(&Text::new(
             "largest principal strain; x along the span, z up from the soffit".to_string(),
             (ylab as i32 + margin as i32, y + 26),
-            (FAMILY, 15).into_font().color(&RGBColor(90, 90, 90)),
+            (FAMILY, 16).into_font().color(&RGBColor(90, 90, 90)),
         ))
         .map_err(|e| err(&e))?;
     root.present().map_err(|e| err(&e))?;

@@ -51,6 +51,16 @@ fn padded_range(values: impl Iterator<Item = f64>, pad: bool) -> (f64, f64) {
     (lo - p, hi + p)
 }
 
+/// Decimals that tick labels over `lo..hi` need: none for steps of 1 and more.
+pub fn tick_decimals(lo: f64, hi: f64) -> usize {
+    let step = (hi - lo).abs() / 10.0;
+    if step.is_finite() && step > 0.0 {
+        (-step.log10()).ceil().clamp(0.0, 12.0) as usize
+    } else {
+        0
+    }
+}
+
 /// Draws `curves` as lines into a [`PLOT_SIZE`] PNG with a title, axis labels and a legend.
 pub fn line_chart(
     path: &Path,
@@ -77,8 +87,13 @@ pub fn line_chart(
         .y_label_area_size(90)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(|e| err(&e))?;
+    let (xd, yd) = (tick_decimals(x0, x1), tick_decimals(y0, y1));
+    let x_fmt = move |v: &f64| format!("{v:.xd$}");
+    let y_fmt = move |v: &f64| format!("{v:.yd$}");
     chart
         .configure_mesh()
+        .x_label_formatter(&x_fmt)
+        .y_label_formatter(&y_fmt)
         .x_desc(x_desc)
         .y_desc(y_desc)
         .label_style((FAMILY, 18))
@@ -175,4 +190,18 @@ pub fn history_plots(h: &History, run_name: &str, dir: &Path) -> Result<Vec<Path
     )?;
     out.push(p);
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tick_labels_get_just_enough_decimals() {
+        assert_eq!(tick_decimals(0.0, 3500.0), 0);
+        assert_eq!(tick_decimals(0.0, 10.0), 0);
+        assert_eq!(tick_decimals(0.0, 2.5), 1);
+        assert_eq!(tick_decimals(-0.01, 0.02), 3);
+        assert_eq!(tick_decimals(1.0, 1.0), 0);
+    }
 }
