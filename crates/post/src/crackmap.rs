@@ -221,3 +221,29 @@ pub fn draw(
     root.present().map_err(|e| err(&e))?;
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cracks::tests::frame_with;
+
+    #[test]
+    fn a_frame_without_concrete_still_draws() {
+        // Only steel: nothing to classify, the picture is axes and legend with zero counts.
+        let frame = frame_with(&[[0.02, 0.0, 0.0, 0.0, 0.0, 0.0]; 3], &[1, 1, 1]);
+        let levels = Levels::default();
+        let state = CrackState::classify(&frame, 0, &levels);
+        assert_eq!(state.counts, [0, 0, 0, 0]);
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("c.png");
+        draw(&state, &frame, &levels, "test", &p).unwrap();
+        assert!(std::fs::metadata(&p).unwrap().len() > 1000);
+    }
+
+    #[test]
+    fn scale_bar_is_round_and_short() {
+        assert_eq!(scale_bar_mm(600.0), 50.0);
+        assert_eq!(scale_bar_mm(2400.0), 200.0);
+        assert_eq!(scale_bar_mm(5.0), 1.0);
+    }
+}

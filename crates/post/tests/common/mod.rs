@@ -78,7 +78,7 @@ impl Beam {
         };
         let d = nalgebra::Matrix3::from_diagonal(&nalgebra::Vector3::new(e, -0.2 * e, -0.2 * e));
         if p % 2 == 1 {
-            let r = nalgebra::Rotation3::from_euler_angles(0.0, 0.5236, 0.0).into_inner();
+            let r = nalgebra::Rotation3::from_euler_angles(0.0, 0.6, 0.0).into_inner();
             tensor::from_matrix(&(r * d * r.transpose()))
         } else {
             tensor::from_matrix(&d)
