@@ -6,30 +6,40 @@ use crate::error::{PostError, Result};
 use crate::history::{self, col, History, Peaks};
 use crate::plots::{line_chart, Curve};
 use rcsph_exchange::frame::rundir;
-use std::path::{Path, PathBuf};
+use std::path::{Component, Path, PathBuf};
 
-/// Legend names for `runs`: the folder name, or the whole path where two folder names agree.
+/// Legend names for `runs`: the shortest path suffix (last folder names) that tells them apart,
+/// so `out/k2000_dp/run` and `out/k2000_avg/run` become `k2000_dp/run` and `k2000_avg/run`. Paths
+/// are made absolute first where they exist, so `.` gets its real name.
 pub fn run_labels(runs: &[PathBuf]) -> Vec<String> {
-    let short: Vec<String> = runs
+    let parts: Vec<Vec<String>> = runs
         .iter()
         .map(|r| {
-            r.components().next_back().map_or_else(
-                || r.display().to_string(),
-                |c| c.as_os_str().to_string_lossy().into_owned(),
-            )
-        })
-        .collect();
-    short
-        .iter()
-        .zip(runs)
-        .map(|(s, r)| {
-            if short.iter().filter(|t| *t == s).count() > 1 {
-                r.display().to_string()
+            let abs = r.canonicalize().unwrap_or_else(|_| r.clone());
+            let names: Vec<String> = abs
+                .components()
+                .filter(|c| matches!(c, Component::Normal(_)))
+                .map(|c| c.as_os_str().to_string_lossy().into_owned())
+                .collect();
+            if names.is_empty() {
+                vec![r.display().to_string()]
             } else {
-                s.clone()
+                names
             }
         })
-        .collect()
+        .collect();
+    let longest = parts.iter().map(Vec::len).max().unwrap_or(1);
+    let suffix = |p: &Vec<String>, d: usize| p[p.len().saturating_sub(d)..].join("/");
+    let depth = (1..=longest)
+        .find(|&d| {
+            let labels: Vec<String> = parts.iter().map(|p| suffix(p, d)).collect();
+            labels
+                .iter()
+                .enumerate()
+                .all(|(i, l)| !labels[..i].contains(l))
+        })
+        .unwrap_or(longest);
+    parts.iter().map(|p| suffix(p, depth)).collect()
 }
 
 /// Reads each run's history, draws the overlay to `fig` and writes the CSV; returns the CSV path.
@@ -86,12 +96,22 @@ mod tests {
     use super::*;
 
     #[test]
-    fn labels_are_unique() {
+    fn labels_are_the_shortest_unique_suffix() {
         let runs = [
-            PathBuf::from("a/coarse"),
-            PathBuf::from("b/fine"),
-            PathBuf::from("c/fine"),
+            PathBuf::from("no/such/a/coarse"),
+            PathBuf::from("no/such/b/fine"),
         ];
-        assert_eq!(run_labels(&runs), ["coarse", "b/fine", "c/fine"]);
+        assert_eq!(run_labels(&runs), ["coarse", "fine"]);
+        let runs = [
+            PathBuf::from("no/out/dp/run"),
+            PathBuf::from("no/out/avg/run"),
+        ];
+        assert_eq!(run_labels(&runs), ["dp/run", "avg/run"]);
+        let runs = [
+            PathBuf::from("x/a/run"),
+            PathBuf::from("y/a/run"),
+            PathBuf::from("z/b/run"),
+        ];
+        assert_eq!(run_labels(&runs), ["x/a/run", "y/a/run", "z/b/run"]);
     }
 }

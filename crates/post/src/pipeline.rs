@@ -142,11 +142,19 @@ fn create_dir(p: &Path) -> Result<()> {
         .map_err(|e| PostError::output(p, format!("cannot create folder: {e}")))
 }
 
-/// A name for titles: the run folder's name.
+/// A name for titles: the run folder's name, with its parent's (`k2000/run`), since the
+/// workflows name every run folder `run`.
 fn run_name(root: &Path) -> String {
-    crate::compare::run_labels(&[root.to_path_buf()])
-        .pop()
-        .unwrap_or_default()
+    let abs = root.canonicalize().unwrap_or_else(|_| root.to_path_buf());
+    let names: Vec<String> = abs
+        .components()
+        .filter(|c| matches!(c, std::path::Component::Normal(_)))
+        .map(|c| c.as_os_str().to_string_lossy().into_owned())
+        .collect();
+    match names.len() {
+        0 => root.display().to_string(),
+        n => names[n.saturating_sub(2)..].join("/"),
+    }
 }
 
 pub fn post_run(root: &Path, opts: &PostOptions) -> Result<PostReport> {

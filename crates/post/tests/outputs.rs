@@ -86,6 +86,26 @@ fn full_run_outputs_and_hand_counted_crack_maps() {
         let var = pixel_variance(&data, ch);
         assert!(var > 100.0, "{name} looks blank: grey-level variance {var}");
     }
+    // Axis titles are drawn: dark text pixels under the x axis (where "time (ms)" goes) and
+    // left of the y axis, which only the bundled font can have put there.
+    let (w, _, data, ch) = read_png(&run.join("plots/deflection.png"));
+    let dark_in = |x0: usize, x1: usize, y0: usize, y1: usize| {
+        (y0..y1)
+            .flat_map(|y| (x0..x1).map(move |x| (x, y)))
+            .filter(|&(x, y)| {
+                let p = (y * w as usize + x) * ch;
+                data[p..p + 3].iter().map(|&v| v as u32).sum::<u32>() < 3 * 100
+            })
+            .count()
+    };
+    assert!(dark_in(500, 700, 755, 790) > 50, "no x-axis title");
+    assert!(dark_in(10, 40, 200, 600) > 50, "no y-axis title");
+    assert_eq!(
+        dark_in(500, 700, 792, 800),
+        0,
+        "the bottom margin stays blank"
+    );
+
     let (_, _, peak_px, ch) = read_png(&run.join("cracks/crack_peak.png"));
     let (_, _, last_px, _) = read_png(&run.join("cracks/crack_last.png"));
     let rgb = |k: usize| {
@@ -110,7 +130,12 @@ fn full_run_outputs_and_hand_counted_crack_maps() {
     let summary = std::fs::read_to_string(run.join("plots/summary.csv")).unwrap();
     let row: Vec<&str> = summary.lines().nth(1).unwrap().split(',').collect();
     let v = |i: usize| row[i].parse::<f64>().unwrap();
-    assert_eq!(row[0], "k2000");
+    // Titles and the summary name a run by its folder and the folder's parent.
+    let parent = dir.path().canonicalize().unwrap();
+    assert_eq!(
+        row[0],
+        format!("{}/k2000", parent.file_name().unwrap().to_str().unwrap())
+    );
     assert!(
         (v(1) - 30.0).abs() < 1e-9 && (v(2) - 4.2).abs() < 1e-9,
         "{summary}"
@@ -156,7 +181,7 @@ fn outputs_do_not_depend_on_the_thread_count() {
     let mut runs = Vec::new();
     for threads in ["1", "2", "5"] {
         // Same folder name: it appears in the plot titles.
-        let run = dir.path().join(format!("t{threads}")).join("run");
+        let run = dir.path().join(format!("t{threads}")).join("case/run");
         write_run(&run, Beam::SMALL);
         let o = std::process::Command::new(bin())
             .arg(&run)
