@@ -17,10 +17,11 @@ pub const CRACK_MAP_SIZE: (u32, u32) = (1600, 600);
 /// Height of the strip under the chart that holds the legend and the scale bar.
 const LEGEND_STRIP: u32 = 80;
 
-/// Colour of crack level `k`: light grey for uncracked, then yellow to dark red.
-pub fn level_color(k: usize) -> RGBColor {
-    const COLORS: [RGBColor; 7] = [
-        RGBColor(205, 205, 205),
+/// Colour of crack level `k` out of `n` levels: light grey for uncracked, then yellow to red,
+/// the highest level always red (with more than three levels, darker reds and purple follow).
+pub fn level_color(k: usize, n: usize) -> RGBColor {
+    const GREY: RGBColor = RGBColor(205, 205, 205);
+    const RAMP: [RGBColor; 6] = [
         RGBColor(240, 190, 0),
         RGBColor(235, 110, 0),
         RGBColor(200, 20, 20),
@@ -28,7 +29,12 @@ pub fn level_color(k: usize) -> RGBColor {
         RGBColor(90, 0, 140),
         RGBColor(0, 0, 0),
     ];
-    COLORS[k.min(COLORS.len() - 1)]
+    if k == 0 {
+        return GREY;
+    }
+    // With fewer than three levels, skip the start of the ramp so the top one is red.
+    let skip = 3usize.saturating_sub(n);
+    RAMP[(k - 1 + skip).min(RAMP.len() - 1)]
 }
 
 /// Legend text of level `k`.
@@ -157,7 +163,7 @@ pub fn draw(
 
     let half = 0.5 * dx_mm;
     for k in 0..=levels.len() {
-        let color = level_color(k).filled();
+        let color = level_color(k, levels.len()).filled();
         let squares = state
             .level
             .iter()
@@ -178,7 +184,7 @@ pub fn draw(
         lower
             .draw(&Rectangle::new(
                 [(x, y - 8), (x + 18, y + 8)],
-                level_color(k).filled(),
+                level_color(k, levels.len()).filled(),
             ))
             .map_err(|e| err(&e))?;
         lower
@@ -238,6 +244,19 @@ mod tests {
         let p = dir.path().join("c.png");
         draw(&state, &frame, &levels, "test", &p).unwrap();
         assert!(std::fs::metadata(&p).unwrap().len() > 1000);
+    }
+
+    #[test]
+    fn top_level_is_red_and_colours_differ() {
+        let red = RGBColor(200, 20, 20);
+        for n in 1..=3 {
+            assert_eq!(level_color(n, n), red, "{n} levels");
+            let all: Vec<RGBColor> = (0..=n).map(|k| level_color(k, n)).collect();
+            for (i, c) in all.iter().enumerate() {
+                assert!(!all[..i].contains(c), "{n} levels: colour {i} repeats");
+            }
+        }
+        assert_ne!(level_color(5, 5), level_color(4, 5));
     }
 
     #[test]

@@ -109,7 +109,7 @@ fn full_run_outputs_and_hand_counted_crack_maps() {
     let (_, _, peak_px, ch) = read_png(&run.join("cracks/crack_peak.png"));
     let (_, _, last_px, _) = read_png(&run.join("cracks/crack_last.png"));
     let rgb = |k: usize| {
-        let c = level_color(k);
+        let c = level_color(k, LEVELS.len());
         [c.0, c.1, c.2]
     };
     // Swatches in the legend use every level's colour, so compare against a swatch's area.
