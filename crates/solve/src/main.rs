@@ -1,1 +1,105 @@
-fn main() {}
+//! `rcsph-solve PARTICLES.bin -o RUNDIR [--set key=value]... [--end-time T] [--threads N]
+//! [--restart CHECKPOINT]`, and `rcsph-solve material-point PATH.toml`.
+//!
+//! Exit status: 0 done, 1 cannot write output, 2 bad input, 3 unstable run, 130 interrupted
+//! (a checkpoint was written).
+
+use clap::{Parser, Subcommand};
+use rcsph_solve::run::{self, Options, RunError};
+use std::path::PathBuf;
+
+#[derive(Parser)]
+#[command(
+    name = "rcsph-solve",
+    version,
+    about = "Explicit SPH solver for RC beams under impact",
+    args_conflicts_with_subcommands = true
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+    /// Particle set written by rcsph-prep (not needed with --restart).
+    #[arg(required_unless_present_any = ["restart"])]
+    particles: Option<PathBuf>,
+    /// Run directory (default with --restart: the checkpoint's run directory).
+    #[arg(short = 'o', long = "output", required_unless_present_any = ["restart"])]
+    output: Option<PathBuf>,
+    /// Override a scene key, e.g. --set numerics.cfl=0.2 (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
+    /// Simulated end time (s); overrides numerics.end_time.
+    #[arg(long)]
+    end_time: Option<f64>,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Continue from this checkpoint.
+    #[arg(long)]
+    restart: Option<PathBuf>,
+    /// No progress output.
+    #[arg(long, short)]
+    quiet: bool,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Drive one material point through a strain path described by a TOML file.
+    MaterialPoint { path: PathBuf },
+}
+
+fn main() {
+    let cli = Cli::parse();
+    if let Some(Command::MaterialPoint { path }) = cli.command {
+        if let Err(e) = rcsph_solve::material_point::run(&path) {
+            eprintln!("rcsph-solve: {e:#}");
+            std::process::exit(2);
+        }
+        return;
+    }
+    let opts = Options {
+        threads: cli.threads,
+        end_time: cli.end_time,
+        overrides: cli.set,
+        quiet: cli.quiet,
+    };
+    let result = match &cli.restart {
+        Some(ckpt) => {
+            // RUN/checkpoints/ckpt_X.bin -> RUN
+            let run_dir = cli.output.clone().unwrap_or_else(|| {
+                ckpt.parent()
+                    .and_then(|p| p.parent())
+                    .map(PathBuf::from)
+                    .unwrap_or_else(|| PathBuf::from("."))
+            });
+            run::run_restart(ckpt, &run_dir, &opts)
+        }
+        None => {
+            let particles = cli
+                .particles
+                .as_ref()
+                .expect("clap requires PARTICLES without --restart");
+            let out = cli
+                .output
+                .as_ref()
+                .expect("clap requires -o without --restart");
+            run::read_particles(particles).and_then(|set| run::run_particles(&set, out, &opts))
+        }
+    };
+    match result {
+        Ok(s) => {
+            if !cli.quiet {
+                eprintln!(
+                    "rcsph-solve: {} steps to t = {:e} s in {:.2} s ({:.3e} particle-steps/s), energy error {:.2e}",
+                    s.steps, s.end_time_s, s.wall_s, s.particle_steps_per_s, s.final_energy_error
+                );
+            }
+        }
+        Err(e) => {
+            eprintln!("rcsph-solve: {e}");
+            std::process::exit(match e {
+                RunError::Interrupted(_) => 130,
+                ref other => other.exit_code(),
+            });
+        }
+    }
+}

@@ -1,0 +1,214 @@
+//! Penalty contact with the rigid impactor and the supports (METHOD.md section 7).
+//!
+//! A particle is a cube of side dx; where it overlaps a rigid body by the depth `delta` it gets
+//! the normal force `kappa M_a dx delta` (M_a its P-wave modulus) and the body the opposite, so
+//! momentum is exchanged exactly. The force derives from the potential `k delta^2 / 2`, which is
+//! the contact energy of the energy balance. The impactor moves along z only.
+
+use rcsph_exchange::scene::{self, ImpactorShape, SupportShape, SymmetryPlane, Uplift};
+use serde::{Deserialize, Serialize};
+
+/// The rigid impactor: its geometry and its vertical motion.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Impactor {
+    pub shape: ImpactorShape,
+    pub radius: f64,
+    pub size: [f64; 2],
+    /// Axis position in x and y.
+    pub x: f64,
+    pub y: f64,
+    /// Height of the lowest point.
+    pub z: f64,
+    /// Vertical velocity, up positive.
+    pub w: f64,
+    /// Vertical acceleration of the last force evaluation.
+    pub a: f64,
+    /// The modelled share of the mass: halved for each symmetry plane through its axis.
+    pub mass: f64,
+}
+
+impl Impactor {
+    /// The impactor of a scene; `default_at` places it when the scene gives no position.
+    pub fn from_scene(
+        s: &scene::Impactor,
+        planes: &[SymmetryPlane],
+        default_at: [f64; 3],
+    ) -> Impactor {
+        let at = s.position.unwrap_or(default_at);
+        let mut mass = s.mass;
+        for p in planes {
+            let c = [at[0], at[1], f64::NAN][p.axis.index()];
+            if c == p.at {
+                mass *= 0.5;
+            }
+        }
+        Impactor {
+            shape: s.shape,
+            radius: s.radius,
+            size: s.size,
+            x: at[0],
+            y: at[1],
+            z: at[2],
+            w: -s.velocity,
+            a: 0.0,
+            mass,
+        }
+    }
+
+    /// Overlap depth and outward unit normal (from the impactor to the particle) of a particle's
+    /// cube of half-side `half` centred at `p`.
+    #[inline]
+    fn overlap(&self, p: &[f64; 3], half: f64) -> Option<(f64, [f64; 3])> {
+        match self.shape {
+            ImpactorShape::Flat => {
+                if (p[0] - self.x).abs() > 0.5 * self.size[0]
+                    || (p[1] - self.y).abs() > 0.5 * self.size[1]
+                {
+                    return None;
+                }
+                let delta = p[2] + half - self.z;
+                (delta > 0.0).then_some((delta, [0.0, 0.0, -1.0]))
+            }
+            ImpactorShape::Cylinder => {
+                if (p[1] - self.y).abs() > 0.5 * self.size[1] {
+                    return None;
+                }
+                let d = [p[0] - self.x, 0.0, p[2] - (self.z + self.radius)];
+                round_overlap(d, self.radius + half)
+            }
+            ImpactorShape::Sphere => {
+                let d = [p[0] - self.x, p[1] - self.y, p[2] - (self.z + self.radius)];
+                round_overlap(d, self.radius + half)
+            }
+        }
+    }
+}
+
+/// Depth and normal for a round body: `d` from its centre to the particle, `reach` its radius
+/// plus the particle half-size.
+#[inline]
+fn round_overlap(d: [f64; 3], reach: f64) -> Option<(f64, [f64; 3])> {
+    let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    if r2 >= reach * reach || r2 == 0.0 {
+        return None;
+    }
+    let r = r2.sqrt();
+    Some((reach - r, [d[0] / r, d[1] / r, d[2] / r]))
+}
+
+/// Signed gap-overlap with a support (positive when overlapping) and the normal into the beam.
+#[inline]
+fn support_overlap(s: &scene::Support, p: &[f64; 3], half: f64) -> (f64, [f64; 3]) {
+    match s.shape {
+        SupportShape::Flat => (s.position[2] - (p[2] - half), [0.0, 0.0, 1.0]),
+        SupportShape::Cylinder => {
+            let d = [p[0] - s.position[0], 0.0, p[2] - (s.position[2] - s.radius)];
+            let r = (d[0] * d[0] + d[2] * d[2]).sqrt().max(f64::MIN_POSITIVE);
+            (s.radius + half - r, [d[0] / r, 0.0, d[2] / r])
+        }
+    }
+}
+
+/// Which supports hold a particle down (`uplift = "prevented"`): bit s for support s when the
+/// particle's cube starts within one dx of touching it, over the support's footprint.
+pub fn held_mask(supports: &[scene::Support], p0: &[f64; 3], dx: f64) -> u8 {
+    let mut mask = 0u8;
+    for (s, sup) in supports.iter().enumerate().take(8) {
+        if sup.uplift != Uplift::Prevented {
+            continue;
+        }
+        let (delta, _) = support_overlap(sup, p0, 0.5 * dx);
+        let over = sup.shape == SupportShape::Flat || (p0[0] - sup.position[0]).abs() <= sup.radius;
+        if over && delta > -dx {
+            mask |= 1 << s;
+        }
+    }
+    mask
+}
+
+/// Contact forces on one particle.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ParticleContact {
+    /// Force on the particle from the impactor (the impactor gets minus this).
+    pub from_impactor: [f64; 3],
+    /// Force on the particle from all supports.
+    pub from_supports: [f64; 3],
+    /// Penalty energy `k delta^2 / 2` stored in its contacts.
+    pub energy: f64,
+}
+
+/// Contact of the particle at `p` with penalty stiffness `k` (`kappa M_a dx`).
+#[inline]
+pub fn particle(
+    p: &[f64; 3],
+    half: f64,
+    k: f64,
+    imp: Option<&Impactor>,
+    supports: &[scene::Support],
+    held: u8,
+) -> ParticleContact {
+    let mut out = ParticleContact::default();
+    if let Some(imp) = imp {
+        if let Some((delta, n)) = imp.overlap(p, half) {
+            let f = k * delta;
+            out.from_impactor = [f * n[0], f * n[1], f * n[2]];
+            out.energy += 0.5 * k * delta * delta;
+        }
+    }
+    for (s, sup) in supports.iter().enumerate() {
+        let (delta, n) = support_overlap(sup, p, half);
+        let bilateral = s < 8 && held & (1 << s) != 0;
+        if delta > 0.0 || bilateral {
+            let f = k * delta;
+            for c in 0..3 {
+                out.from_supports[c] += f * n[c];
+            }
+            out.energy += 0.5 * k * delta * delta;
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn force_is_minus_gradient_of_energy() {
+        let imp = Impactor {
+            shape: ImpactorShape::Sphere,
+            radius: 0.1,
+            size: [0.0; 2],
+            x: 0.0,
+            y: 0.0,
+            z: 0.2,
+            w: 0.0,
+            a: 0.0,
+            mass: 1.0,
+        };
+        let sup = scene::Support {
+            position: [0.3, 0.0, 0.0],
+            shape: SupportShape::Cylinder,
+            radius: 0.05,
+            uplift: Uplift::Free,
+        };
+        for p in [[0.01, 0.02, 0.195], [0.29, 0.0, 0.001]] {
+            let c = particle(&p, 0.005, 1e6, Some(&imp), std::slice::from_ref(&sup), 0);
+            let e = 1e-7;
+            for k in 0..3 {
+                let mut a = p;
+                let mut b = p;
+                a[k] += e;
+                b[k] -= e;
+                let ea = particle(&a, 0.005, 1e6, Some(&imp), std::slice::from_ref(&sup), 0).energy;
+                let eb = particle(&b, 0.005, 1e6, Some(&imp), std::slice::from_ref(&sup), 0).energy;
+                let f = c.from_impactor[k] + c.from_supports[k];
+                assert!(
+                    (-(ea - eb) / (2.0 * e) - f).abs() < 1e-4 * f.abs().max(1.0),
+                    "{k}: {f}"
+                );
+            }
+            assert!(c.energy > 0.0);
+        }
+    }
+}

@@ -1,0 +1,51 @@
+//! Erosion (METHOD.md section 6, paper Eq. 23).
+//!
+//! `eps_eff = (2/3) sqrt(max(0, e11^2 + e22^2 + e33^2 + 5 (e11 e22 + e22 e33 + e33 e11)
+//! + 3 (e12^2 + e23^2 + e31^2)))` of the one-step strain increment (default) or of the total
+//! strain. A particle beyond the limit is eroded: it keeps mass and momentum, its stress is zero
+//! from then on, its smoothing length shrinks by `erosion_h_factor`, and it stays in contact.
+
+use rcsph_exchange::scene::{ErosionStrain, Model};
+use rcsph_exchange::tensor::Sym6;
+
+/// The effective strain of Eq. 23, with the expression under the root clamped at zero.
+pub fn effective_strain(e: &Sym6) -> f64 {
+    let normal = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
+    let cross = e[0] * e[1] + e[1] * e[2] + e[2] * e[0];
+    let shear = e[3] * e[3] + e[4] * e[4] + e[5] * e[5];
+    (2.0 / 3.0) * (normal + 5.0 * cross + 3.0 * shear).max(0.0).sqrt()
+}
+
+/// Whether a particle with this step's strain increment and total strain erodes now.
+pub fn erodes(model: &Model, increment: &Sym6, total: &Sym6) -> bool {
+    let e = match model.erosion_strain {
+        ErosionStrain::Increment => increment,
+        ErosionStrain::Total => total,
+    };
+    effective_strain(e) > model.erosion_limit
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn eq23_values() {
+        // Uniaxial strain e: (2/3) e. Equal biaxial compression-tension e, -e: 5 e1 e2 < 0 gives
+        // 2 - 5 = -3 under the root, clamped to 0.
+        assert!((effective_strain(&[3e-4, 0.0, 0.0, 0.0, 0.0, 0.0]) - 2e-4).abs() < 1e-18);
+        assert_eq!(effective_strain(&[1e-3, -1e-3, 0.0, 0.0, 0.0, 0.0]), 0.0);
+        // Pure shear e12 = g: (2/3) sqrt(3) g.
+        assert!(
+            (effective_strain(&[0.0, 0.0, 0.0, 1e-3, 0.0, 0.0]) - 2.0 / 3.0 * 3f64.sqrt() * 1e-3)
+                .abs()
+                < 1e-15
+        );
+        let m = Model {
+            erosion_limit: 1e-4,
+            ..Model::default()
+        };
+        assert!(erodes(&m, &[2e-4, 0.0, 0.0, 0.0, 0.0, 0.0], &[0.0; 6]));
+        assert!(!erodes(&m, &[1e-4, 0.0, 0.0, 0.0, 0.0, 0.0], &[1.0; 6]));
+    }
+}

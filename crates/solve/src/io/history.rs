@@ -1,0 +1,138 @@
+//! `history.csv`: one row per `output.history_every` seconds of simulated time.
+//!
+//! Numbers are written with Rust's shortest round-trip formatting (`{:e}`), so the file holds the
+//! exact values and two runs can be compared byte for byte. Signs: `impactor_pos_m` is the height
+//! of the impactor's lowest point and `impactor_vel_mps` its vertical velocity (both z up);
+//! `impact_force_n` is the force of the particles on the impactor, upward positive;
+//! `support_force_n` the vertical reaction of the supports on the particles, upward positive;
+//! `midspan_disp_m` is positive downward (METHOD.md section 8). With symmetry planes, forces,
+//! energies and momenta are those of the modelled part.
+
+use std::fs::File;
+use std::io::{BufRead, BufReader, BufWriter, Write};
+use std::path::Path;
+
+pub const HEADER: &str =
+    "step,time_s,dt_s,midspan_disp_m,impactor_pos_m,impactor_vel_mps,impact_force_n,\
+support_force_n,kinetic_j,internal_j,dissipated_j,contact_j,energy_error,input_j,viscous_j,\
+material_dissipation_j,momentum_x,momentum_y,momentum_z,impactor_momentum_z,cracked,crushed,eroded";
+
+/// One row of the history.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Row {
+    pub step: u64,
+    pub time: f64,
+    pub dt: f64,
+    pub midspan_disp: f64,
+    pub impactor_pos: f64,
+    pub impactor_vel: f64,
+    pub impact_force: f64,
+    pub support_force: f64,
+    pub kinetic: f64,
+    pub internal: f64,
+    pub dissipated: f64,
+    pub contact: f64,
+    pub energy_error: f64,
+    pub input: f64,
+    pub viscous: f64,
+    pub material_dissipation: f64,
+    pub momentum: [f64; 3],
+    pub impactor_momentum_z: f64,
+    pub cracked: usize,
+    pub crushed: usize,
+    pub eroded: usize,
+}
+
+pub struct History {
+    out: BufWriter<File>,
+}
+
+impl History {
+    /// A fresh history file with its header.
+    pub fn create(path: &Path) -> std::io::Result<History> {
+        let mut out = BufWriter::new(File::create(path)?);
+        writeln!(out, "{HEADER}")?;
+        Ok(History { out })
+    }
+
+    /// Continues `path` after a restart from `step`: rows past `step` (written after the
+    /// checkpoint by the interrupted run) are dropped. A missing file starts afresh.
+    pub fn resume(path: &Path, step: u64) -> std::io::Result<History> {
+        if !path.exists() {
+            return Self::create(path);
+        }
+        let mut keep = Vec::new();
+        for (k, line) in BufReader::new(File::open(path)?).lines().enumerate() {
+            let line = line?;
+            if k == 0 {
+                if line != HEADER {
+                    return Self::create(path);
+                }
+                continue;
+            }
+            match line.split(',').next().and_then(|s| s.parse::<u64>().ok()) {
+                Some(s) if s <= step => keep.push(line),
+                _ => break,
+            }
+        }
+        let mut h = Self::create(path)?;
+        for l in keep {
+            writeln!(h.out, "{l}")?;
+        }
+        Ok(h)
+    }
+
+    pub fn write(&mut self, r: &Row) -> std::io::Result<()> {
+        writeln!(
+            self.out,
+            "{},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{},{},{}",
+            r.step,
+            r.time,
+            r.dt,
+            r.midspan_disp,
+            r.impactor_pos,
+            r.impactor_vel,
+            r.impact_force,
+            r.support_force,
+            r.kinetic,
+            r.internal,
+            r.dissipated,
+            r.contact,
+            r.energy_error,
+            r.input,
+            r.viscous,
+            r.material_dissipation,
+            r.momentum[0],
+            r.momentum[1],
+            r.momentum[2],
+            r.impactor_momentum_z,
+            r.cracked,
+            r.crushed,
+            r.eroded
+        )
+    }
+
+    pub fn flush(&mut self) -> std::io::Result<()> {
+        self.out.flush()
+    }
+}
+
+/// Reads a history file into its header names and numeric rows (for tests and tools).
+pub fn read(path: &Path) -> std::io::Result<(Vec<String>, Vec<Vec<f64>>)> {
+    let text = std::fs::read_to_string(path)?;
+    let mut lines = text.lines();
+    let names = lines
+        .next()
+        .unwrap_or_default()
+        .split(',')
+        .map(str::to_string)
+        .collect();
+    let rows = lines
+        .map(|l| {
+            l.split(',')
+                .map(|v| v.parse::<f64>().unwrap_or(f64::NAN))
+                .collect()
+        })
+        .collect();
+    Ok((names, rows))
+}

@@ -1,0 +1,238 @@
+//! Neighbour search: a cell list with cells at least one support radius wide, and per-particle
+//! neighbour lists rebuilt every step into preallocated buffers.
+//!
+//! Every particle scans the 27 cells around its own in a fixed order (z, then y, then x, each
+//! -1, 0, +1), and each cell lists its particles in increasing index order, so neighbour lists,
+//! hence all sums over them, are the same for any thread count. Lists have a fixed stride; when a
+//! particle has more neighbours than the stride, the stride grows and the search runs again.
+
+use crate::kernel::SUPPORT;
+use rayon::prelude::*;
+
+#[derive(Debug, Default)]
+pub struct Neighbours {
+    /// Slots per particle in `list`.
+    stride: usize,
+    count: Vec<u32>,
+    list: Vec<u32>,
+    cell_of: Vec<u32>,
+    /// `cell_start[c]..cell_start[c + 1]` indexes `cell_items` for cell c.
+    cell_start: Vec<u32>,
+    cell_items: Vec<u32>,
+    /// Fill position per cell during the counting sort.
+    cell_cursor: Vec<u32>,
+}
+
+/// A uniform grid over a bounding box.
+#[derive(Debug, Clone, Copy)]
+struct Grid {
+    origin: [f64; 3],
+    inv_cell: f64,
+    dims: [usize; 3],
+}
+
+impl Grid {
+    /// Cells of side at least `min_cell` covering `pos`, coarsened when far-flung particles would
+    /// make more than a few cells per particle.
+    fn cover(pos: &[[f64; 3]], min_cell: f64) -> Grid {
+        let mut lo = [f64::INFINITY; 3];
+        let mut hi = [f64::NEG_INFINITY; 3];
+        for p in pos {
+            for k in 0..3 {
+                lo[k] = lo[k].min(p[k]);
+                hi[k] = hi[k].max(p[k]);
+            }
+        }
+        if pos.is_empty() {
+            lo = [0.0; 3];
+            hi = [0.0; 3];
+        }
+        let max_cells = 4 * pos.len() + 64;
+        let mut cell = min_cell;
+        loop {
+            let dims = [0, 1, 2].map(|k| ((hi[k] - lo[k]) / cell).floor() as usize + 1);
+            if dims.iter().product::<usize>() <= max_cells {
+                return Grid {
+                    origin: lo,
+                    inv_cell: 1.0 / cell,
+                    dims,
+                };
+            }
+            cell *= 1.5;
+        }
+    }
+    #[inline]
+    fn coords(&self, p: &[f64; 3]) -> [usize; 3] {
+        [0, 1, 2]
+            .map(|k| (((p[k] - self.origin[k]) * self.inv_cell) as usize).min(self.dims[k] - 1))
+    }
+    #[inline]
+    fn linear(&self, c: [usize; 3]) -> usize {
+        (c[2] * self.dims[1] + c[1]) * self.dims[0] + c[0]
+    }
+    fn n_cells(&self) -> usize {
+        self.dims.iter().product()
+    }
+}
+
+/// The permutation that sorts particles by cell (cells of side `cell`), stable in index order:
+/// neighbours then sit close in memory.
+pub fn cell_order(pos: &[[f64; 3]], cell: f64) -> Vec<usize> {
+    let g = Grid::cover(pos, cell);
+    let mut order: Vec<usize> = (0..pos.len()).collect();
+    order.sort_by_key(|&i| g.linear(g.coords(&pos[i])));
+    order
+}
+
+impl Neighbours {
+    /// Rebuilds the lists of the first `n_real` particles of `pos` (the rest are ghosts: they are
+    /// found as neighbours but get no list). `i` and `j` are neighbours when `|x_ij| < h_i + h_j`,
+    /// the support `2 h_ab` of the pair smoothing length.
+    pub fn build(&mut self, pos: &[[f64; 3]], h: &[f64], n_real: usize) {
+        let h_max = h.iter().fold(0.0f64, |a, &b| a.max(b));
+        let grid = Grid::cover(pos, SUPPORT * h_max);
+        self.cell_of.clear();
+        self.cell_of
+            .extend(pos.iter().map(|p| grid.linear(grid.coords(p)) as u32));
+        // Counting sort of particle indices by cell; stable, so each cell lists ascending indices.
+        let nc = grid.n_cells();
+        self.cell_start.clear();
+        self.cell_start.resize(nc + 1, 0);
+        for &c in &self.cell_of {
+            self.cell_start[c as usize + 1] += 1;
+        }
+        for c in 0..nc {
+            self.cell_start[c + 1] += self.cell_start[c];
+        }
+        self.cell_items.clear();
+        self.cell_items.resize(pos.len(), 0);
+        self.cell_cursor.clear();
+        self.cell_cursor.extend_from_slice(&self.cell_start[..nc]);
+        for (i, &c) in self.cell_of.iter().enumerate() {
+            let slot = &mut self.cell_cursor[c as usize];
+            self.cell_items[*slot as usize] = i as u32;
+            *slot += 1;
+        }
+        if self.stride == 0 {
+            self.stride = 64;
+        }
+        loop {
+            self.count.clear();
+            self.count.resize(n_real, 0);
+            self.list.resize(n_real * self.stride, 0);
+            let stride = self.stride;
+            let (cell_start, cell_items) = (&self.cell_start, &self.cell_items);
+            self.list
+                .par_chunks_mut(stride)
+                .zip(self.count.par_iter_mut())
+                .enumerate()
+                .with_min_len(128)
+                .for_each(|(i, (slots, count))| {
+                    let pi = pos[i];
+                    let hi = h[i];
+                    let c = grid.coords(&pi);
+                    let mut k = 0usize;
+                    for dz in -1i64..=1 {
+                        let z = c[2] as i64 + dz;
+                        if z < 0 || z >= grid.dims[2] as i64 {
+                            continue;
+                        }
+                        for dy in -1i64..=1 {
+                            let y = c[1] as i64 + dy;
+                            if y < 0 || y >= grid.dims[1] as i64 {
+                                continue;
+                            }
+                            for dx in -1i64..=1 {
+                                let x = c[0] as i64 + dx;
+                                if x < 0 || x >= grid.dims[0] as i64 {
+                                    continue;
+                                }
+                                let cell = grid.linear([x as usize, y as usize, z as usize]);
+                                let (a, b) =
+                                    (cell_start[cell] as usize, cell_start[cell + 1] as usize);
+                                for &j in &cell_items[a..b] {
+                                    let j = j as usize;
+                                    if j == i {
+                                        continue;
+                                    }
+                                    let pj = pos[j];
+                                    let d = [pi[0] - pj[0], pi[1] - pj[1], pi[2] - pj[2]];
+                                    let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                                    let s = hi + h[j];
+                                    if r2 < s * s {
+                                        if k < stride {
+                                            slots[k] = j as u32;
+                                        }
+                                        k += 1;
+                                    }
+                                }
+                            }
+                        }
+                    }
+                    *count = k as u32;
+                });
+            let most = self.count.iter().copied().max().unwrap_or(0) as usize;
+            if most <= self.stride {
+                return;
+            }
+            self.stride = most + most / 4 + 8;
+        }
+    }
+
+    /// Neighbours of particle `i`, ascending within each cell, cells in the fixed scan order.
+    #[inline]
+    pub fn of(&self, i: usize) -> &[u32] {
+        &self.list[i * self.stride..i * self.stride + self.count[i] as usize]
+    }
+
+    /// Number of (ordered) pairs in the lists.
+    pub fn pair_count(&self) -> u64 {
+        self.count.iter().map(|&c| c as u64).sum()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn matches_brute_force() {
+        // A jittered lattice with varied smoothing lengths.
+        let mut pos = Vec::new();
+        let mut h = Vec::new();
+        let mut s = 12345u64;
+        let mut rnd = || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for i in 0..9 {
+            for j in 0..7 {
+                for k in 0..5 {
+                    pos.push([
+                        i as f64 + 0.3 * rnd(),
+                        j as f64 + 0.3 * rnd(),
+                        k as f64 + 0.3 * rnd(),
+                    ]);
+                    h.push(1.0 + 0.5 * rnd());
+                }
+            }
+        }
+        let mut nb = Neighbours::default();
+        nb.build(&pos, &h, pos.len() - 10);
+        for i in 0..pos.len() - 10 {
+            let mut got: Vec<u32> = nb.of(i).to_vec();
+            got.sort();
+            let want: Vec<u32> = (0..pos.len())
+                .filter(|&j| j != i)
+                .filter(|&j| {
+                    let d: f64 = (0..3).map(|k| (pos[i][k] - pos[j][k]).powi(2)).sum();
+                    d < (h[i] + h[j]).powi(2)
+                })
+                .map(|j| j as u32)
+                .collect();
+            assert_eq!(got, want, "particle {i}");
+        }
+    }
+}

@@ -1,0 +1,190 @@
+//! The two neighbour passes of a step, each a parallel gather: every particle sums over its own
+//! neighbours in list order and writes only its own outputs, so there are no locks or atomics and
+//! the result does not depend on the thread count.
+//!
+//! Pass 1 (rates) gives the density rate, the velocity gradient and the average-velocity
+//! correction; pass 2 (accelerations) the stress, viscosity and artificial-stress forces. The
+//! switches are const generics, so a term that is off costs nothing in the loop.
+
+use crate::equations::{
+    artificial_stress, average_velocity, continuity, dot, momentum, sub, velocity_gradient,
+    viscosity,
+};
+use crate::kernel;
+use crate::neighbours::Neighbours;
+use rayon::prelude::*;
+use rcsph_exchange::tensor::Sym6;
+use rcsph_exchange::Tag;
+
+/// Per-particle inputs of the passes over real particles followed by ghosts.
+pub struct Ext<'a> {
+    pub pos: &'a [[f64; 3]],
+    pub vel: &'a [[f64; 3]],
+    pub rho: &'a [f64],
+    pub h: &'a [f64],
+    pub mass: &'a [f64],
+    /// Sound speed.
+    pub c: &'a [f64],
+    /// `sigma / rho^2`.
+    pub sr2: &'a [Sym6],
+    /// Artificial-stress tensors `R` (empty when off).
+    pub rs: &'a [Sym6],
+}
+
+/// Outputs of pass 1 for the real particles.
+pub struct Rates<'a> {
+    pub drho: &'a mut [f64],
+    pub lgrad: &'a mut [[f64; 9]],
+    pub xsph: &'a mut [[f64; 3]],
+}
+
+const MIN_LEN: usize = 64;
+
+/// Pass 1. `xsph = Some((psi, tags))` switches the average velocity on for rebar particles.
+pub fn rates(nb: &Neighbours, e: &Ext, out: Rates, xsph: Option<(f64, &[Tag])>) {
+    match xsph {
+        Some((psi, tags)) => rates_impl::<true>(nb, e, out, psi, tags),
+        None => rates_impl::<false>(nb, e, out, 0.0, &[]),
+    }
+}
+
+fn rates_impl<const XSPH: bool>(nb: &Neighbours, e: &Ext, out: Rates, psi: f64, tags: &[Tag]) {
+    out.drho
+        .par_iter_mut()
+        .zip(out.lgrad.par_iter_mut())
+        .zip(out.xsph.par_iter_mut())
+        .enumerate()
+        .with_min_len(MIN_LEN)
+        .for_each(|(i, ((drho, l), xs))| {
+            let (pi, vi, hi) = (e.pos[i], e.vel[i], e.h[i]);
+            let smooth = XSPH && tags[i].is_rebar();
+            let mut d = 0.0;
+            let mut lg = [0.0; 9];
+            let mut s = [0.0; 3];
+            for &j in nb.of(i) {
+                let j = j as usize;
+                let x = sub(&pi, &e.pos[j]);
+                let r = dot(&x, &x).sqrt();
+                let h_ab = 0.5 * (hi + e.h[j]);
+                let (w, f) = if smooth {
+                    kernel::w_and_grad_factor(r, h_ab)
+                } else {
+                    (0.0, kernel::grad_factor(r, h_ab))
+                };
+                let grad = [f * x[0], f * x[1], f * x[2]];
+                let v = sub(&vi, &e.vel[j]);
+                let mj = e.mass[j];
+                let vol = mj / e.rho[j];
+                d += continuity::density_rate(mj, &v, &grad);
+                velocity_gradient::accumulate(&mut lg, vol, &v, &grad);
+                if smooth {
+                    let t = average_velocity::term(vol, &v, w);
+                    for k in 0..3 {
+                        s[k] += t[k];
+                    }
+                }
+            }
+            *drho = d;
+            *l = lg;
+            *xs = if smooth {
+                [psi * s[0], psi * s[1], psi * s[2]]
+            } else {
+                [0.0; 3]
+            };
+        });
+}
+
+/// Settings of pass 2.
+#[derive(Debug, Clone, Copy)]
+pub struct ForceModel {
+    pub alpha: f64,
+    pub beta: f64,
+    /// `(W(dx), n)` when the artificial stress is on.
+    pub artificial_stress: Option<(f64, f64)>,
+}
+
+/// Pass 2: SPH acceleration of each real particle and its share `sum_b m_a m_b Pi v_ab.grad / 2`
+/// of the viscous dissipation rate.
+pub fn accelerations(
+    nb: &Neighbours,
+    e: &Ext,
+    m: ForceModel,
+    acc: &mut [[f64; 3]],
+    visc: &mut [f64],
+) {
+    match m.artificial_stress {
+        Some((w_dx, n)) => acc_impl::<true>(nb, e, m, w_dx, n, acc, visc),
+        None => acc_impl::<false>(nb, e, m, 1.0, 0.0, acc, visc),
+    }
+}
+
+fn acc_impl<const AS: bool>(
+    nb: &Neighbours,
+    e: &Ext,
+    m: ForceModel,
+    w_dx: f64,
+    n_exp: f64,
+    acc: &mut [[f64; 3]],
+    visc: &mut [f64],
+) {
+    acc.par_iter_mut()
+        .zip(visc.par_iter_mut())
+        .enumerate()
+        .with_min_len(MIN_LEN)
+        .for_each(|(i, (a_out, p_out))| {
+            let (pi, vi, hi, si, ci, rhoi) =
+                (e.pos[i], e.vel[i], e.h[i], e.sr2[i], e.c[i], e.rho[i]);
+            let mut a = [0.0; 3];
+            let mut power = 0.0;
+            for &j in nb.of(i) {
+                let j = j as usize;
+                let x = sub(&pi, &e.pos[j]);
+                let r2 = dot(&x, &x);
+                let r = r2.sqrt();
+                let h_ab = 0.5 * (hi + e.h[j]);
+                let (w, f) = if AS {
+                    kernel::w_and_grad_factor(r, h_ab)
+                } else {
+                    (0.0, kernel::grad_factor(r, h_ab))
+                };
+                let grad = [f * x[0], f * x[1], f * x[2]];
+                let v = sub(&vi, &e.vel[j]);
+                let sj = &e.sr2[j];
+                let mut s = [
+                    si[0] + sj[0],
+                    si[1] + sj[1],
+                    si[2] + sj[2],
+                    si[3] + sj[3],
+                    si[4] + sj[4],
+                    si[5] + sj[5],
+                ];
+                if AS {
+                    let fac = artificial_stress::pair_factor(w, w_dx, n_exp);
+                    let (ri, rj) = (&e.rs[i], &e.rs[j]);
+                    for k in 0..6 {
+                        s[k] += fac * (ri[k] + rj[k]);
+                    }
+                }
+                let vx = dot(&v, &x);
+                let p = viscosity::pi(
+                    m.alpha,
+                    m.beta,
+                    vx,
+                    r2,
+                    h_ab,
+                    0.5 * (ci + e.c[j]),
+                    0.5 * (rhoi + e.rho[j]),
+                );
+                let mj = e.mass[j];
+                let da = momentum::acceleration(mj, &s, p, &grad);
+                for k in 0..3 {
+                    a[k] += da[k];
+                }
+                if p != 0.0 {
+                    power += mj * p * dot(&v, &grad);
+                }
+            }
+            *a_out = a;
+            *p_out = 0.5 * e.mass[i] * power;
+        });
+}
