@@ -192,7 +192,7 @@ mod tests {
             radius: 0.05,
             uplift: Uplift::Free,
         };
-        for p in [[0.01, 0.02, 0.195], [0.29, 0.0, 0.001]] {
+        for p in [[0.01, 0.02, 0.2], [0.29, 0.0, 0.001]] {
             let c = particle(&p, 0.005, 1e6, Some(&imp), std::slice::from_ref(&sup), 0);
             let e = 1e-7;
             for k in 0..3 {

@@ -1,0 +1,118 @@
+//! Test-only scene builders: a scene from TOML text and particle sets filled on a cubic lattice.
+//! (rcsph-prep builds real particle sets; the solver tests must not depend on it.)
+#![allow(dead_code)]
+
+use rcsph_exchange::particles::NO_CLAMP;
+use rcsph_exchange::{MaterialInstance, ParticleSet, Scene, Tag};
+
+pub fn scene(toml: &str) -> Scene {
+    Scene::from_toml_str(toml, "test scene", &[]).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// Cell centres of a lattice of spacing `dx` filling the box `[min, max]`.
+pub fn lattice(min: [f64; 3], max: [f64; 3], dx: f64) -> Vec<[f64; 3]> {
+    let n = [0, 1, 2].map(|k| ((max[k] - min[k]) / dx).round() as usize);
+    let mut out = Vec::with_capacity(n[0] * n[1] * n[2]);
+    for i in 0..n[0] {
+        for j in 0..n[1] {
+            for k in 0..n[2] {
+                out.push([
+                    min[0] + (i as f64 + 0.5) * dx,
+                    min[1] + (j as f64 + 0.5) * dx,
+                    min[2] + (k as f64 + 0.5) * dx,
+                ]);
+            }
+        }
+    }
+    out
+}
+
+/// One group of particles of a particle set.
+pub struct Part {
+    pub pos: Vec<[f64; 3]>,
+    pub material: &'static str,
+    pub tag: Tag,
+    pub vel: Box<dyn Fn(&[f64; 3]) -> [f64; 3]>,
+    /// Index into `scene.clamps` for particles inside the clamp's box, else none.
+    pub clamp_of: Box<dyn Fn(&[f64; 3]) -> u16>,
+}
+
+impl Part {
+    pub fn new(pos: Vec<[f64; 3]>, material: &'static str) -> Part {
+        Part {
+            pos,
+            material,
+            tag: Tag::Body,
+            vel: Box::new(|_| [0.0; 3]),
+            clamp_of: Box::new(|_| NO_CLAMP),
+        }
+    }
+    pub fn velocity(mut self, f: impl Fn(&[f64; 3]) -> [f64; 3] + 'static) -> Part {
+        self.vel = Box::new(f);
+        self
+    }
+    pub fn tag(mut self, t: Tag) -> Part {
+        self.tag = t;
+        self
+    }
+}
+
+/// A particle set with mass `rho dx^3` per particle; clamps from `scene.clamps` by box.
+pub fn particle_set(scene: Scene, parts: Vec<Part>) -> ParticleSet {
+    let dx = scene.numerics.dx;
+    let names: Vec<String> = scene.materials.keys().cloned().collect();
+    let materials: Vec<MaterialInstance> = scene
+        .materials
+        .iter()
+        .map(|(name, spec)| MaterialInstance {
+            name: name.clone(),
+            spec: spec.clone(),
+            scale: 1.0,
+        })
+        .collect();
+    let mut set = ParticleSet {
+        scene: scene.clone(),
+        materials: materials.clone(),
+        position: vec![],
+        velocity: vec![],
+        volume: vec![],
+        mass: vec![],
+        material: vec![],
+        tag: vec![],
+        clamp: vec![],
+    };
+    for part in parts {
+        let m = names
+            .iter()
+            .position(|n| n == part.material)
+            .expect("material in scene");
+        for p in &part.pos {
+            let inside = scene
+                .clamps
+                .iter()
+                .position(|c| (0..3).all(|k| p[k] >= c.min[k] && p[k] <= c.max[k]));
+            let clamp = inside.map_or((part.clamp_of)(p), |c| c as u16);
+            set.position.push(*p);
+            set.velocity.push(match inside {
+                Some(c) => scene.clamps[c].velocity,
+                None => (part.vel)(p),
+            });
+            set.volume.push(dx * dx * dx);
+            set.mass.push(materials[m].density() * dx * dx * dx);
+            set.material.push(m as u16);
+            set.tag.push(if clamp != NO_CLAMP {
+                Tag::Clamped
+            } else {
+                part.tag
+            });
+            set.clamp.push(clamp);
+        }
+    }
+    set.check().unwrap();
+    set
+}
+
+/// Path of the solver binary built for the integration tests.
+pub fn solver_bin() -> &'static str {
+    env!("CARGO_BIN_EXE_rcsph-solve")
+}

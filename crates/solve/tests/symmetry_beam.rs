@@ -1,0 +1,94 @@
+//! An elastic beam on two roller supports struck at mid-span: the full model, the half model
+//! (plane x = 0) and the quarter model (planes x = 0 and y = 0) give the same mid-span history
+//! within 1% of its peak (issue 3 verification).
+
+mod common;
+use common::*;
+use rcsph_solve::run::Solver;
+
+fn beam_scene(planes: &str) -> String {
+    format!(
+        r#"
+[model]
+average_velocity = false
+[numerics]
+dx = 0.01
+end_time = 1.2e-3
+[materials.concrete]
+model = "elastic"
+density = 2350.0
+youngs_modulus = 20.5e9
+poisson_ratio = 0.17
+[beam]
+length = 0.6
+span = 0.5
+width = 0.06
+depth = 0.06
+material = "concrete"
+[impactor]
+mass = 5.0
+velocity = 2.0
+shape = "cylinder"
+radius = 0.03
+size = [0.06, 0.2]
+[[supports]]
+position = [0.25, 0.0, 0.0]
+radius = 0.01
+[[supports]]
+position = [-0.25, 0.0, 0.0]
+radius = 0.01
+{planes}
+"#
+    )
+}
+
+fn history(planes: &str, keep: impl Fn(&[f64; 3]) -> bool) -> (Vec<(f64, f64)>, usize) {
+    let sc = scene(&beam_scene(planes));
+    let pts: Vec<[f64; 3]> = lattice([-0.3, -0.03, 0.0], [0.3, 0.03, 0.06], 0.01)
+        .into_iter()
+        .filter(|p| keep(p))
+        .collect();
+    let set = particle_set(sc.clone(), vec![Part::new(pts, "concrete")]);
+    let n = set.len();
+    let mut s = Solver::new(&set, sc).unwrap();
+    let mut h = vec![(0.0, 0.0)];
+    while s.clock.time < 1.2e-3 {
+        s.step();
+        h.push((s.clock.time, s.midspan_disp()));
+    }
+    (h, n)
+}
+
+fn at(h: &[(f64, f64)], t: f64) -> f64 {
+    let k = h.partition_point(|p| p.0 < t).clamp(1, h.len() - 1);
+    let (a, b) = (h[k - 1], h[k]);
+    a.1 + (b.1 - a.1) * (t - a.0) / (b.0 - a.0)
+}
+
+#[test]
+fn full_half_and_quarter_agree() {
+    let x0 = "[[symmetry_planes]]\naxis = \"x\"\n";
+    let y0 = "[[symmetry_planes]]\naxis = \"y\"\n";
+    let (full, nf) = history("", |_| true);
+    let (half, nh) = history(x0, |p| p[0] >= 0.0);
+    let (quarter, nq) = history(&format!("{x0}{y0}"), |p| p[0] >= 0.0 && p[1] >= 0.0);
+    assert_eq!((nf, nh * 2, nq * 4), (nf, nf, nf));
+    let peak = full.iter().map(|p| p.1).fold(0.0, f64::max);
+    assert!(peak > 1e-5, "the beam deflects ({peak} m)");
+    let mut worst: [f64; 2] = [0.0; 2];
+    for &(t, d) in &full[1..full.len() - 1] {
+        if t > half.last().unwrap().0 || t > quarter.last().unwrap().0 {
+            break;
+        }
+        worst[0] = worst[0].max((at(&half, t) - d).abs());
+        worst[1] = worst[1].max((at(&quarter, t) - d).abs());
+    }
+    eprintln!(
+        "peak {peak:e} m; max |half - full| = {:e}, |quarter - full| = {:e}",
+        worst[0], worst[1]
+    );
+    assert!(
+        worst[0] < 0.01 * peak && worst[1] < 0.01 * peak,
+        "{worst:?} vs peak {peak}"
+    );
+}
