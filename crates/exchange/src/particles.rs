@@ -23,7 +23,13 @@ pub enum Tag {
 }
 
 impl Tag {
-    pub const ALL: [Tag; 5] = [Tag::Concrete, Tag::MainBar, Tag::Stirrup, Tag::Clamped, Tag::Body];
+    pub const ALL: [Tag; 5] = [
+        Tag::Concrete,
+        Tag::MainBar,
+        Tag::Stirrup,
+        Tag::Clamped,
+        Tag::Body,
+    ];
     pub fn name(self) -> &'static str {
         match self {
             Tag::Concrete => "concrete",
@@ -52,6 +58,7 @@ impl Tag {
 pub struct MaterialInstance {
     /// Scene material name, e.g. `steel`.
     pub name: String,
+    #[serde(with = "crate::scene::as_toml")]
     pub spec: MaterialSpec,
     pub scale: f64,
 }
@@ -74,6 +81,7 @@ impl MaterialInstance {
 pub struct ParticleSet {
     /// The scene after prep resolved it (defaults filled, symmetry shorthand expanded into
     /// `symmetry_planes`, beam supports and impactor placed).
+    #[serde(with = "crate::scene::as_toml")]
     pub scene: Scene,
     pub materials: Vec<MaterialInstance>,
     pub position: Vec<[f64; 3]>,
@@ -115,12 +123,60 @@ impl ParticleSet {
                 return Err(format!("array `{name}` has {l} entries for {n} particles"));
             }
         }
-        if let Some(m) = self.material.iter().find(|&&m| m as usize >= self.materials.len()) {
-            return Err(format!("material index {m} out of range (0..{})", self.materials.len()));
+        if let Some(m) = self
+            .material
+            .iter()
+            .find(|&&m| m as usize >= self.materials.len())
+        {
+            return Err(format!(
+                "material index {m} out of range (0..{})",
+                self.materials.len()
+            ));
         }
-        if let Some(c) = self.clamp.iter().find(|&&c| c != NO_CLAMP && c as usize >= self.scene.clamps.len()) {
-            return Err(format!("clamp index {c} out of range (0..{})", self.scene.clamps.len()));
+        if let Some(c) = self
+            .clamp
+            .iter()
+            .find(|&&c| c != NO_CLAMP && c as usize >= self.scene.clamps.len())
+        {
+            return Err(format!(
+                "clamp index {c} out of range (0..{})",
+                self.scene.clamps.len()
+            ));
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::codec::{decode, encode, FileKind};
+
+    #[test]
+    fn particle_set_round_trips_through_the_codec() {
+        let text = "title = \"t\"\n[numerics]\ndx = 0.01\n[materials.c]\nmodel = \"elastic\"\ndensity = 2350.0\n\
+                    youngs_modulus = 2.05e10\npoisson_ratio = 0.17\n[[bodies]]\nmaterial = \"c\"\n\
+                    shape = { type = \"sphere\", centre = [0.0, 0.0, 0.1], radius = 0.1 }\n";
+        let scene = Scene::from_toml_str(text, "t", &[]).unwrap();
+        let spec = scene.materials["c"].clone();
+        let set = ParticleSet {
+            scene,
+            materials: vec![MaterialInstance {
+                name: "c".into(),
+                spec,
+                scale: 1.0 / 3.0,
+            }],
+            position: vec![[0.1, 0.2, 0.3]],
+            velocity: vec![[0.0; 3]],
+            volume: vec![1e-6],
+            mass: vec![2.35e-3],
+            material: vec![0],
+            tag: vec![Tag::Body],
+            clamp: vec![NO_CLAMP],
+        };
+        let bytes = encode(FileKind::ParticleSet, &set).unwrap();
+        let back: ParticleSet =
+            decode(FileKind::ParticleSet, &bytes, std::path::Path::new("p.bin")).unwrap();
+        assert_eq!(back, set);
     }
 }

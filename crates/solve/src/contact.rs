@@ -110,7 +110,7 @@ fn support_overlap(s: &scene::Support, p: &[f64; 3], half: f64) -> (f64, [f64; 3
 }
 
 /// Which supports hold a particle down (`uplift = "prevented"`): bit s for support s when the
-/// particle's cube starts within one dx of touching it, over the support's footprint.
+/// particle's cube starts within half a dx of touching it, over the support's footprint.
 pub fn held_mask(supports: &[scene::Support], p0: &[f64; 3], dx: f64) -> u8 {
     let mut mask = 0u8;
     for (s, sup) in supports.iter().enumerate().take(8) {
@@ -119,7 +119,7 @@ pub fn held_mask(supports: &[scene::Support], p0: &[f64; 3], dx: f64) -> u8 {
         }
         let (delta, _) = support_overlap(sup, p0, 0.5 * dx);
         let over = sup.shape == SupportShape::Flat || (p0[0] - sup.position[0]).abs() <= sup.radius;
-        if over && delta > -dx {
+        if over && delta > -0.5 * dx {
             mask |= 1 << s;
         }
     }
@@ -137,10 +137,15 @@ pub struct ParticleContact {
     pub energy: f64,
 }
 
-/// Contact of the particle at `p` with penalty stiffness `k` (`kappa M_a dx`).
+/// Contact of the particle at `p` (initially at `p0`) with penalty stiffness `k` (`kappa M_a dx`).
+///
+/// A support pushes where the cube overlaps it. A hold-down (bit s of `held`) also pulls, with the
+/// same stiffness, once the particle lifts off beyond where it started (`delta < min(delta0, 0)`),
+/// so a particle that starts just clear of a round support is not pulled onto it.
 #[inline]
 pub fn particle(
     p: &[f64; 3],
+    p0: &[f64; 3],
     half: f64,
     k: f64,
     imp: Option<&Impactor>,
@@ -157,13 +162,20 @@ pub fn particle(
     }
     for (s, sup) in supports.iter().enumerate() {
         let (delta, n) = support_overlap(sup, p, half);
-        let bilateral = s < 8 && held & (1 << s) != 0;
-        if delta > 0.0 || bilateral {
-            let f = k * delta;
+        let stretch = if delta > 0.0 {
+            delta
+        } else if s < 8 && held & (1 << s) != 0 {
+            let anchor = support_overlap(sup, p0, half).0.min(0.0);
+            (delta - anchor).min(0.0)
+        } else {
+            0.0
+        };
+        if stretch != 0.0 {
+            let f = k * stretch;
             for c in 0..3 {
                 out.from_supports[c] += f * n[c];
             }
-            out.energy += 0.5 * k * delta * delta;
+            out.energy += 0.5 * k * stretch * stretch;
         }
     }
     out
@@ -193,15 +205,41 @@ mod tests {
             uplift: Uplift::Free,
         };
         for p in [[0.01, 0.02, 0.2], [0.29, 0.0, 0.001]] {
-            let c = particle(&p, 0.005, 1e6, Some(&imp), std::slice::from_ref(&sup), 0);
+            let c = particle(
+                &p,
+                &p,
+                0.005,
+                1e6,
+                Some(&imp),
+                std::slice::from_ref(&sup),
+                0,
+            );
             let e = 1e-7;
             for k in 0..3 {
                 let mut a = p;
                 let mut b = p;
                 a[k] += e;
                 b[k] -= e;
-                let ea = particle(&a, 0.005, 1e6, Some(&imp), std::slice::from_ref(&sup), 0).energy;
-                let eb = particle(&b, 0.005, 1e6, Some(&imp), std::slice::from_ref(&sup), 0).energy;
+                let ea = particle(
+                    &a,
+                    &p,
+                    0.005,
+                    1e6,
+                    Some(&imp),
+                    std::slice::from_ref(&sup),
+                    0,
+                )
+                .energy;
+                let eb = particle(
+                    &b,
+                    &p,
+                    0.005,
+                    1e6,
+                    Some(&imp),
+                    std::slice::from_ref(&sup),
+                    0,
+                )
+                .energy;
                 let f = c.from_impactor[k] + c.from_supports[k];
                 assert!(
                     (-(ea - eb) / (2.0 * e) - f).abs() < 1e-4 * f.abs().max(1.0),
@@ -210,5 +248,39 @@ mod tests {
             }
             assert!(c.energy > 0.0);
         }
+    }
+
+    #[test]
+    fn hold_down_pulls_only_after_lift_off() {
+        let sup = scene::Support {
+            position: [0.0, 0.0, 0.0],
+            shape: SupportShape::Cylinder,
+            radius: 0.02,
+            uplift: Uplift::Prevented,
+        };
+        let sups = std::slice::from_ref(&sup);
+        // Starts just clear of the roller (offset in x): held, but no force where it started.
+        let p0 = [0.004, 0.0, 0.005];
+        let held = held_mask(sups, &p0, 0.01);
+        assert_eq!(held, 1);
+        assert_eq!(
+            particle(&p0, &p0, 0.005, 1e6, None, sups, held),
+            ParticleContact::default()
+        );
+        // Lifted by 1 mm: pulled back down, about k * 1 mm.
+        let up = [0.004, 0.0, 0.006];
+        let c = particle(&up, &p0, 0.005, 1e6, None, sups, held);
+        assert!(
+            c.from_supports[2] < -900.0 && c.from_supports[2] > -1000.0,
+            "{:?}",
+            c.from_supports
+        );
+        // Free roller: nothing.
+        assert_eq!(
+            particle(&up, &p0, 0.005, 1e6, None, sups, 0),
+            ParticleContact::default()
+        );
+        // The second layer is not held.
+        assert_eq!(held_mask(sups, &[0.0, 0.0, 0.015], 0.01), 0);
     }
 }

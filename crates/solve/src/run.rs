@@ -550,6 +550,7 @@ impl Solver {
                 if has_contact {
                     *c = contact::particle(
                         &st.pos[i],
+                        &st.pos0[i],
                         half,
                         k[st.mat[i] as usize],
                         imp,

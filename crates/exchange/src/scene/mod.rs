@@ -9,6 +9,26 @@ pub mod validate;
 
 pub use load::{apply_overrides, parse_override, SceneError};
 
+/// Serde adapter that stores a scene type as its TOML text. The binary codec (bincode) is not
+/// self-describing, so it cannot decode the scene's optional keys (`skip_serializing_if`) or its
+/// internally tagged enums (`model = ...`, `type = ...`); TOML text round-trips them exactly.
+/// Use as `#[serde(with = "crate::scene::as_toml")]` on a field embedded in a binary file.
+pub mod as_toml {
+    use serde::{de::DeserializeOwned, Deserialize, Deserializer, Serialize, Serializer};
+
+    pub fn serialize<T: Serialize, S: Serializer>(value: &T, s: S) -> Result<S::Ok, S::Error> {
+        let text = toml::to_string(value).map_err(serde::ser::Error::custom)?;
+        s.serialize_str(&text)
+    }
+
+    pub fn deserialize<'de, T: DeserializeOwned, D: Deserializer<'de>>(
+        d: D,
+    ) -> Result<T, D::Error> {
+        let text = String::deserialize(d)?;
+        toml::from_str(&text).map_err(serde::de::Error::custom)
+    }
+}
+
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -184,7 +204,11 @@ pub struct Output {
 
 impl Default for Output {
     fn default() -> Self {
-        Self { history_every: 1e-5, frame_every: 1e-3, checkpoint_every: 5e-3 }
+        Self {
+            history_every: 1e-5,
+            frame_every: 1e-3,
+            checkpoint_every: 5e-3,
+        }
     }
 }
 
@@ -390,12 +414,31 @@ pub struct Body {
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Shape {
     /// Axis-aligned box.
-    Box { min: [f64; 3], max: [f64; 3] },
+    Box {
+        min: [f64; 3],
+        max: [f64; 3],
+    },
     /// Circular cylinder; `centre` is the centre of its axis.
-    Cylinder { centre: [f64; 3], radius: f64, length: f64, #[serde(default)] axis: Axis },
-    Sphere { centre: [f64; 3], radius: f64 },
+    Cylinder {
+        centre: [f64; 3],
+        radius: f64,
+        length: f64,
+        #[serde(default)]
+        axis: Axis,
+    },
+    Sphere {
+        centre: [f64; 3],
+        radius: f64,
+    },
     /// Annulus of `inner_radius..outer_radius` and `thickness` along `axis`.
-    Ring { centre: [f64; 3], inner_radius: f64, outer_radius: f64, thickness: f64, #[serde(default)] axis: Axis },
+    Ring {
+        centre: [f64; 3],
+        inner_radius: f64,
+        outer_radius: f64,
+        thickness: f64,
+        #[serde(default)]
+        axis: Axis,
+    },
 }
 
 /// Component expressions in x, y, z; a missing component is 0.

@@ -13,6 +13,7 @@ use std::path::{Path, PathBuf};
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Checkpoint {
+    #[serde(with = "rcsph_exchange::scene::as_toml")]
     pub scene: Scene,
     pub materials: Vec<MaterialInstance>,
     pub state: State,

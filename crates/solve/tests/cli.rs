@@ -1,0 +1,289 @@
+//! The command line: bad input exits 2 with a message, restart and thread count give bit-identical
+//! results, the instability guard exits 3 and leaves a checkpoint that restarts, and SIGTERM
+//! writes a checkpoint and exits cleanly.
+
+mod common;
+use common::*;
+use rcsph_exchange::codec::{self, FileKind};
+use rcsph_exchange::frame::rundir;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+const SCENE: &str = r#"
+[model]
+average_velocity = true
+[numerics]
+dx = 0.01
+end_time = 1e-4
+[output]
+history_every = 0.0
+frame_every = 2e-5
+checkpoint_every = 3e-5
+[materials.block]
+model = "elastic"
+density = 2350.0
+youngs_modulus = 20.5e9
+poisson_ratio = 0.17
+[materials.steel]
+model = "elastic"
+density = 7850.0
+youngs_modulus = 202e9
+poisson_ratio = 0.3
+[impactor]
+mass = 10.0
+velocity = 5.0
+shape = "sphere"
+radius = 0.03
+position = [0.0, 0.0, 0.0497]
+[[supports]]
+position = [0.0, 0.0, 0.0]
+shape = "flat"
+uplift = "prevented"
+"#;
+
+/// A block struck by a sphere, resting on a flat floor that holds it down.
+fn write_set(dir: &Path) -> PathBuf {
+    let sc = scene(SCENE);
+    let pts = lattice([-0.04, -0.04, 0.0], [0.04, 0.04, 0.05], 0.01);
+    // A "rebar" row through the block so the average velocity is exercised too.
+    let (bars, concrete): (Vec<_>, Vec<_>) = pts
+        .into_iter()
+        .partition(|p| (p[2] - 0.015).abs() < 1e-9 && (p[1] - 0.005).abs() < 1e-9);
+    let set = particle_set(
+        sc,
+        vec![
+            Part::new(concrete, "block"),
+            Part::new(bars, "steel").tag(rcsph_exchange::Tag::MainBar),
+        ],
+    );
+    let p = dir.join("particles.bin");
+    codec::write_file(FileKind::ParticleSet, &p, &set).unwrap();
+    p
+}
+
+/// Two halves of a block moving into each other, with no contact (contact bounds the time step
+/// near `cfl = 0.385`, so only a contact-free scene shows the CFL instability).
+fn write_free_set(dir: &Path) -> PathBuf {
+    let text = SCENE.split("[impactor]").next().unwrap();
+    let sc = scene(text);
+    let pts = lattice([-0.04, -0.04, 0.0], [0.04, 0.04, 0.05], 0.01);
+    let set = particle_set(
+        sc,
+        vec![Part::new(pts, "block").velocity(|p| [-5f64.copysign(p[0]), 0.0, 0.0])],
+    );
+    let p = dir.join("free.bin");
+    codec::write_file(FileKind::ParticleSet, &p, &set).unwrap();
+    p
+}
+
+fn solve(args: &[&str]) -> Output {
+    Command::new(solver_bin())
+        .args(args)
+        .arg("--quiet")
+        .output()
+        .expect("runs")
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+fn last_checkpoint(run: &Path) -> PathBuf {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(run.join(rundir::CHECKPOINTS))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    v.sort();
+    v.pop().unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[test]
+fn bad_input_exits_2_with_a_message() {
+    let dir = tempfile::tempdir().unwrap();
+    let set = write_set(dir.path());
+    let out = dir.path().join("run");
+    let o = solve(&[s(&dir.path().join("missing.bin")), "-o", s(&out)]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("missing.bin"), "{}", stderr(&o));
+    // Truncated.
+    let bytes = std::fs::read(&set).unwrap();
+    let cut = dir.path().join("cut.bin");
+    std::fs::write(&cut, &bytes[..bytes.len() / 2]).unwrap();
+    let o = solve(&[s(&cut), "-o", s(&out)]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("truncated"), "{}", stderr(&o));
+    // Foreign file.
+    let foreign = dir.path().join("foreign.bin");
+    std::fs::write(&foreign, b"definitely not a particle set, just text").unwrap();
+    let o = solve(&[s(&foreign), "-o", s(&out)]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("not an rcsph file"), "{}", stderr(&o));
+    // Keys fixed at prep, and bad values.
+    let o = solve(&[s(&set), "-o", s(&out), "--set", "numerics.dx=0.02"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("fixed when rcsph-prep"),
+        "{}",
+        stderr(&o)
+    );
+    let o = solve(&[s(&set), "-o", s(&out), "--set", "materials.block.density=1"]);
+    assert_eq!(o.status.code(), Some(2));
+    let o = solve(&[s(&set), "-o", s(&out), "--set", "numerics.cfl=-1"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("numerics.cfl"), "{}", stderr(&o));
+    let o = solve(&[s(&set), "-o", s(&out), "--set", "numerics.nope=1"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("nope"), "{}", stderr(&o));
+}
+
+#[test]
+fn restart_and_thread_count_are_bit_identical() {
+    let dir = tempfile::tempdir().unwrap();
+    let set = write_set(dir.path());
+    let (a, b, c) = (
+        dir.path().join("a"),
+        dir.path().join("b"),
+        dir.path().join("c"),
+    );
+    let t = "1e-4";
+    let o = solve(&[s(&set), "-o", s(&a), "--end-time", t, "--threads", "1"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    // Half way, then restart from the checkpoint the half run ended with.
+    let o = solve(&[s(&set), "-o", s(&b), "--end-time", "5e-5", "--threads", "1"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let mid = last_checkpoint(&b);
+    let o = solve(&[
+        "--restart",
+        s(&mid),
+        "-o",
+        s(&b),
+        "--end-time",
+        t,
+        "--threads",
+        "1",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = solve(&[s(&set), "-o", s(&c), "--end-time", t, "--threads", "2"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+
+    let hist = |r: &Path| std::fs::read_to_string(r.join(rundir::HISTORY)).unwrap();
+    let ha = hist(&a);
+    assert!(ha.lines().count() > 20, "a history row every step");
+    assert_eq!(ha, hist(&b), "restarted history differs");
+    assert_eq!(ha, hist(&c), "2-thread history differs");
+    let fa = std::fs::read(last_checkpoint(&a)).unwrap();
+    assert_eq!(
+        fa,
+        std::fs::read(last_checkpoint(&b)).unwrap(),
+        "restarted final state differs"
+    );
+    assert_eq!(
+        fa,
+        std::fs::read(last_checkpoint(&c)).unwrap(),
+        "2-thread final state differs"
+    );
+    // The last frame as well, and the frame is in the input particle order.
+    let frames = |r: &Path| {
+        let mut v: Vec<PathBuf> = std::fs::read_dir(r.join(rundir::FRAMES))
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .collect();
+        v.sort();
+        v
+    };
+    let (fa, fb) = (frames(&a), frames(&b));
+    assert_eq!(fa.len(), fb.len());
+    assert_eq!(
+        std::fs::read(fa.last().unwrap()).unwrap(),
+        std::fs::read(fb.last().unwrap()).unwrap()
+    );
+    let f0: rcsph_exchange::Frame = codec::read_file(FileKind::Frame, &fa[0]).unwrap();
+    let p: rcsph_exchange::ParticleSet = codec::read_file(FileKind::ParticleSet, &set).unwrap();
+    assert_eq!(
+        f0.position, p.position,
+        "frame 0 is the initial state in input order"
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(a.join(rundir::SUMMARY)).unwrap()).unwrap();
+    assert_eq!(summary["particles"].as_u64(), Some(p.len() as u64));
+    assert!(summary["peak_impact_force_n"].as_f64().unwrap() > 0.0);
+}
+
+#[test]
+fn instability_guard_exits_3_and_its_checkpoint_restarts() {
+    let dir = tempfile::tempdir().unwrap();
+    let set = write_free_set(dir.path());
+    let run = dir.path().join("run");
+    let o = solve(&[
+        s(&set),
+        "-o",
+        s(&run),
+        "--set",
+        "numerics.cfl=2.0",
+        "--end-time",
+        "1e-2",
+    ]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(3), "{err}");
+    assert!(
+        err.contains("unstable at step") && err.contains("particle") && err.contains("t = "),
+        "{err}"
+    );
+    eprintln!("{err}");
+    let ck = last_checkpoint(&run);
+    assert!(
+        err.contains(ck.file_name().unwrap().to_str().unwrap()),
+        "the message names the checkpoint: {err}"
+    );
+    let o = solve(&[
+        "--restart",
+        s(&ck),
+        "--set",
+        "numerics.cfl=0.3",
+        "--end-time",
+        "5e-5",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+}
+
+#[test]
+fn sigterm_writes_a_checkpoint_that_restarts() {
+    let dir = tempfile::tempdir().unwrap();
+    let set = write_set(dir.path());
+    let run = dir.path().join("run");
+    let mut child = Command::new(solver_bin())
+        .args([s(&set), "-o", s(&run), "--end-time", "10", "--quiet"])
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Wait until the run is stepping (its first checkpoint exists), then ask it to stop.
+    let start = std::time::Instant::now();
+    while !run
+        .join(rundir::CHECKPOINTS)
+        .join("ckpt_000000000.bin")
+        .exists()
+    {
+        assert!(start.elapsed().as_secs() < 60, "the run did not start");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    unsafe { libc::kill(child.id() as i32, libc::SIGTERM) };
+    let o = child.wait_with_output().unwrap();
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(130), "{err}");
+    assert!(
+        err.contains("SIGTERM") && err.contains("--restart"),
+        "{err}"
+    );
+    let ck = last_checkpoint(&run);
+    let step: u64 = ck.file_stem().unwrap().to_str().unwrap()[5..]
+        .parse()
+        .unwrap();
+    assert!(step > 0);
+    let o = solve(&["--restart", s(&ck), "--end-time", "1e-5"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+}
