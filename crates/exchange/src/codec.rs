@@ -48,46 +48,19 @@ impl FileKind {
 #[derive(Debug, thiserror::Error)]
 pub enum CodecError {
     #[error("{path}: cannot read: {source}")]
-    Read {
-        path: PathBuf,
-        source: std::io::Error,
-    },
+    Read { path: PathBuf, source: std::io::Error },
     #[error("{path}: cannot write: {source}")]
-    Write {
-        path: PathBuf,
-        source: std::io::Error,
-    },
+    Write { path: PathBuf, source: std::io::Error },
     #[error("{path}: not an rcsph file (bad magic bytes); expected a {expected}")]
-    NotRcsph {
-        path: PathBuf,
-        expected: &'static str,
-    },
+    NotRcsph { path: PathBuf, expected: &'static str },
     #[error("{path}: holds a {found}, expected a {expected}")]
-    WrongKind {
-        path: PathBuf,
-        found: String,
-        expected: &'static str,
-    },
-    #[error(
-        "{path}: format version {found} is not supported; this build reads version {supported}"
-    )]
-    Version {
-        path: PathBuf,
-        found: u32,
-        supported: u32,
-    },
+    WrongKind { path: PathBuf, found: String, expected: &'static str },
+    #[error("{path}: format version {found} is not supported; this build reads version {supported}")]
+    Version { path: PathBuf, found: u32, supported: u32 },
     #[error("{path}: truncated: header promises {expected} payload bytes, file has {found}")]
-    Truncated {
-        path: PathBuf,
-        expected: u64,
-        found: u64,
-    },
+    Truncated { path: PathBuf, expected: u64, found: u64 },
     #[error("{path}: checksum mismatch (stored {stored:08x}, computed {computed:08x}): the file is corrupted")]
-    Checksum {
-        path: PathBuf,
-        stored: u32,
-        computed: u32,
-    },
+    Checksum { path: PathBuf, stored: u32, computed: u32 },
     #[error("{path}: cannot decode payload: {message}")]
     Decode { path: PathBuf, message: String },
     #[error("cannot encode {what}: {message}")]
@@ -100,11 +73,10 @@ fn config() -> bincode::config::Configuration {
 
 /// Serializes `value` with its header into a byte vector.
 pub fn encode<T: Serialize>(kind: FileKind, value: &T) -> Result<Vec<u8>, CodecError> {
-    let payload =
-        bincode::serde::encode_to_vec(value, config()).map_err(|e| CodecError::Encode {
-            what: kind.describe(),
-            message: e.to_string(),
-        })?;
+    let payload = bincode::serde::encode_to_vec(value, config()).map_err(|e| CodecError::Encode {
+        what: kind.describe(),
+        message: e.to_string(),
+    })?;
     let mut out = Vec::with_capacity(HEADER_LEN + payload.len());
     out.extend_from_slice(MAGIC);
     out.push(kind as u8);
@@ -117,11 +89,7 @@ pub fn encode<T: Serialize>(kind: FileKind, value: &T) -> Result<Vec<u8>, CodecE
 }
 
 /// Checks the header of `bytes` (read from `path`) and decodes the payload.
-pub fn decode<T: DeserializeOwned>(
-    kind: FileKind,
-    bytes: &[u8],
-    path: &Path,
-) -> Result<T, CodecError> {
+pub fn decode<T: DeserializeOwned>(kind: FileKind, bytes: &[u8], path: &Path) -> Result<T, CodecError> {
     let path_buf = || path.to_path_buf();
     if bytes.len() < HEADER_LEN || &bytes[..6] != MAGIC {
         if bytes.len() >= 6 && &bytes[..6] == MAGIC {
@@ -131,53 +99,32 @@ pub fn decode<T: DeserializeOwned>(
                 found: bytes.len() as u64,
             });
         }
-        return Err(CodecError::NotRcsph {
-            path: path_buf(),
-            expected: kind.describe(),
-        });
+        return Err(CodecError::NotRcsph { path: path_buf(), expected: kind.describe() });
     }
     let found_kind = FileKind::from_byte(bytes[6]);
     if found_kind != Some(kind) {
         return Err(CodecError::WrongKind {
             path: path_buf(),
-            found: found_kind.map_or_else(
-                || format!("file of unknown kind {}", bytes[6]),
-                |k| k.describe().to_string(),
-            ),
+            found: found_kind.map_or_else(|| format!("file of unknown kind {}", bytes[6]), |k| k.describe().to_string()),
             expected: kind.describe(),
         });
     }
     let version = u32::from_le_bytes(bytes[8..12].try_into().unwrap());
     if version != FORMAT_VERSION {
-        return Err(CodecError::Version {
-            path: path_buf(),
-            found: version,
-            supported: FORMAT_VERSION,
-        });
+        return Err(CodecError::Version { path: path_buf(), found: version, supported: FORMAT_VERSION });
     }
     let len = u64::from_le_bytes(bytes[12..20].try_into().unwrap());
     let stored = u32::from_le_bytes(bytes[20..24].try_into().unwrap());
     let payload = &bytes[HEADER_LEN..];
     if payload.len() as u64 != len {
-        return Err(CodecError::Truncated {
-            path: path_buf(),
-            expected: len,
-            found: payload.len() as u64,
-        });
+        return Err(CodecError::Truncated { path: path_buf(), expected: len, found: payload.len() as u64 });
     }
     let computed = crc32fast::hash(payload);
     if computed != stored {
-        return Err(CodecError::Checksum {
-            path: path_buf(),
-            stored,
-            computed,
-        });
+        return Err(CodecError::Checksum { path: path_buf(), stored, computed });
     }
-    let (value, used) =
-        bincode::serde::decode_from_slice(payload, config()).map_err(|e| CodecError::Decode {
-            path: path_buf(),
-            message: e.to_string(),
-        })?;
+    let (value, used) = bincode::serde::decode_from_slice(payload, config())
+        .map_err(|e| CodecError::Decode { path: path_buf(), message: e.to_string() })?;
     if used != payload.len() {
         return Err(CodecError::Decode {
             path: path_buf(),
@@ -189,20 +136,14 @@ pub fn decode<T: DeserializeOwned>(
 
 /// Reads and decodes a file of the given kind.
 pub fn read_file<T: DeserializeOwned>(kind: FileKind, path: &Path) -> Result<T, CodecError> {
-    let bytes = fs::read(path).map_err(|source| CodecError::Read {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let bytes = fs::read(path).map_err(|source| CodecError::Read { path: path.to_path_buf(), source })?;
     decode(kind, &bytes, path)
 }
 
 /// Encodes `value` and writes it atomically to `path`.
 pub fn write_file<T: Serialize>(kind: FileKind, path: &Path, value: &T) -> Result<(), CodecError> {
     let bytes = encode(kind, value)?;
-    write_atomic(path, &bytes).map_err(|source| CodecError::Write {
-        path: path.to_path_buf(),
-        source,
-    })
+    write_atomic(path, &bytes).map_err(|source| CodecError::Write { path: path.to_path_buf(), source })
 }
 
 /// Writes `bytes` to `path` so that a reader sees either the old file or the whole new one:
@@ -212,10 +153,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
     };
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     let tmp = dir.join(format!(".{name}.tmp{}", std::process::id()));
     {
         let mut f = fs::File::create(&tmp)?;
@@ -237,9 +175,7 @@ mod tests {
     use super::*;
 
     fn sample() -> Vec<[f64; 3]> {
-        (0..100)
-            .map(|i| [i as f64 * 0.1, -1.0 / (i as f64 + 1.0), f64::MIN_POSITIVE])
-            .collect()
+        (0..100).map(|i| [i as f64 * 0.1, -1.0 / (i as f64 + 1.0), f64::MIN_POSITIVE]).collect()
     }
 
     #[test]
@@ -255,28 +191,13 @@ mod tests {
         let bytes = encode(FileKind::Frame, &sample()).unwrap();
         let p = Path::new("f.bin");
         let err = |b: &[u8], k| decode::<Vec<[f64; 3]>>(k, b, p).unwrap_err();
-        assert!(matches!(
-            err(&bytes[..bytes.len() - 1], FileKind::Frame),
-            CodecError::Truncated { .. }
-        ));
-        assert!(matches!(
-            err(&bytes[..10], FileKind::Frame),
-            CodecError::Truncated { .. }
-        ));
-        assert!(matches!(
-            err(b"hello world, not ours", FileKind::Frame),
-            CodecError::NotRcsph { .. }
-        ));
-        assert!(matches!(
-            err(&bytes, FileKind::Checkpoint),
-            CodecError::WrongKind { .. }
-        ));
+        assert!(matches!(err(&bytes[..bytes.len() - 1], FileKind::Frame), CodecError::Truncated { .. }));
+        assert!(matches!(err(&bytes[..10], FileKind::Frame), CodecError::Truncated { .. }));
+        assert!(matches!(err(b"hello world, not ours", FileKind::Frame), CodecError::NotRcsph { .. }));
+        assert!(matches!(err(&bytes, FileKind::Checkpoint), CodecError::WrongKind { .. }));
         let mut flipped = bytes.clone();
         *flipped.last_mut().unwrap() ^= 1;
-        assert!(matches!(
-            err(&flipped, FileKind::Frame),
-            CodecError::Checksum { .. }
-        ));
+        assert!(matches!(err(&flipped, FileKind::Frame), CodecError::Checksum { .. }));
         let mut newer = bytes.clone();
         newer[8] = 99;
         let e = err(&newer, FileKind::Frame);

@@ -23,13 +23,7 @@ pub enum Tag {
 }
 
 impl Tag {
-    pub const ALL: [Tag; 5] = [
-        Tag::Concrete,
-        Tag::MainBar,
-        Tag::Stirrup,
-        Tag::Clamped,
-        Tag::Body,
-    ];
+    pub const ALL: [Tag; 5] = [Tag::Concrete, Tag::MainBar, Tag::Stirrup, Tag::Clamped, Tag::Body];
     pub fn name(self) -> &'static str {
         match self {
             Tag::Concrete => "concrete",
@@ -123,25 +117,11 @@ impl ParticleSet {
                 return Err(format!("array `{name}` has {l} entries for {n} particles"));
             }
         }
-        if let Some(m) = self
-            .material
-            .iter()
-            .find(|&&m| m as usize >= self.materials.len())
-        {
-            return Err(format!(
-                "material index {m} out of range (0..{})",
-                self.materials.len()
-            ));
+        if let Some(m) = self.material.iter().find(|&&m| m as usize >= self.materials.len()) {
+            return Err(format!("material index {m} out of range (0..{})", self.materials.len()));
         }
-        if let Some(c) = self
-            .clamp
-            .iter()
-            .find(|&&c| c != NO_CLAMP && c as usize >= self.scene.clamps.len())
-        {
-            return Err(format!(
-                "clamp index {c} out of range (0..{})",
-                self.scene.clamps.len()
-            ));
+        if let Some(c) = self.clamp.iter().find(|&&c| c != NO_CLAMP && c as usize >= self.scene.clamps.len()) {
+            return Err(format!("clamp index {c} out of range (0..{})", self.scene.clamps.len()));
         }
         Ok(())
     }

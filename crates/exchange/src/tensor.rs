@@ -60,16 +60,8 @@ pub fn principal_frame(t: &Sym6) -> ([f64; 3], Matrix3<f64>) {
     let e = SymmetricEigen::new(to_matrix(t));
     let mut idx = [0usize, 1, 2];
     idx.sort_by(|&a, &b| e.eigenvalues[a].total_cmp(&e.eigenvalues[b]));
-    let vals = [
-        e.eigenvalues[idx[0]],
-        e.eigenvalues[idx[1]],
-        e.eigenvalues[idx[2]],
-    ];
-    let vecs = Matrix3::from_columns(&[
-        e.eigenvectors.column(idx[0]),
-        e.eigenvectors.column(idx[1]),
-        e.eigenvectors.column(idx[2]),
-    ]);
+    let vals = [e.eigenvalues[idx[0]], e.eigenvalues[idx[1]], e.eigenvalues[idx[2]]];
+    let vecs = Matrix3::from_columns(&[e.eigenvectors.column(idx[0]), e.eigenvectors.column(idx[1]), e.eigenvectors.column(idx[2])]);
     (vals, vecs)
 }
 

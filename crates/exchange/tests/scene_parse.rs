@@ -16,15 +16,7 @@ fn k2000_parses_and_round_trips() {
 
 #[test]
 fn overrides_apply() {
-    let s = Scene::from_file(
-        &k2000(),
-        &[
-            "numerics.dx=0.02".into(),
-            "model.symmetry=quarter".into(),
-            "impactor.mass=150".into(),
-        ],
-    )
-    .unwrap();
+    let s = Scene::from_file(&k2000(), &["numerics.dx=0.02".into(), "model.symmetry=quarter".into(), "impactor.mass=150".into()]).unwrap();
     assert_eq!(s.numerics.dx, 0.02);
     assert_eq!(s.model.symmetry, rcsph_exchange::scene::Symmetry::Quarter);
     assert_eq!(s.impactor.unwrap().mass, 150.0);
@@ -35,14 +27,8 @@ fn errors_name_key_and_value() {
     let text = std::fs::read_to_string(k2000()).unwrap();
     for (bad, key) in [
         (text.replace("eta = 1.3", "etaa = 1.3"), "numerics.etaa"),
-        (
-            text.replace("poisson_ratio = 0.17", "poisson_ratioo = 0.17"),
-            "materials.concrete.poisson_ratioo",
-        ),
-        (
-            text.replace("symmetry = \"half\"", "symmetry = \"third\""),
-            "model.symmetry",
-        ),
+        (text.replace("poisson_ratio = 0.17", "poisson_ratioo = 0.17"), "materials.concrete.poisson_ratioo"),
+        (text.replace("symmetry = \"half\"", "symmetry = \"third\""), "model.symmetry"),
         (text.replace("dx = 0.01", "dx = \"big\""), "numerics.dx"),
         (text.replace("mass = 300.0", ""), "impactor.mass"),
     ] {

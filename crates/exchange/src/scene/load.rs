@@ -25,11 +25,7 @@ impl fmt::Display for SceneError {
         if self.key.is_empty() {
             write!(f, "{}: {}", self.file, self.expected)
         } else {
-            write!(
-                f,
-                "{}: `{}` = {}: {}",
-                self.file, self.key, self.value, self.expected
-            )
+            write!(f, "{}: `{}` = {}: {}", self.file, self.key, self.value, self.expected)
         }
     }
 }
@@ -37,18 +33,8 @@ impl fmt::Display for SceneError {
 impl std::error::Error for SceneError {}
 
 impl SceneError {
-    pub fn new(
-        file: &str,
-        key: impl Into<String>,
-        value: impl Into<String>,
-        expected: impl Into<String>,
-    ) -> Self {
-        Self {
-            file: file.to_string(),
-            key: key.into(),
-            value: value.into(),
-            expected: expected.into(),
-        }
+    pub fn new(file: &str, key: impl Into<String>, value: impl Into<String>, expected: impl Into<String>) -> Self {
+        Self { file: file.to_string(), key: key.into(), value: value.into(), expected: expected.into() }
     }
 }
 
@@ -56,21 +42,11 @@ impl SceneError {
 /// (`half`, `steel`) is taken as a string, so `--set model.symmetry=half` works unquoted.
 pub fn parse_override(text: &str) -> Result<(String, toml::Value), SceneError> {
     let Some((key, raw)) = text.split_once('=') else {
-        return Err(SceneError::new(
-            "--set",
-            text,
-            "(no `=`)",
-            "expected KEY=VALUE, e.g. numerics.dx=0.01",
-        ));
+        return Err(SceneError::new("--set", text, "(no `=`)", "expected KEY=VALUE, e.g. numerics.dx=0.01"));
     };
     let key = key.trim();
     if key.is_empty() || key.split('.').any(|p| p.is_empty()) {
-        return Err(SceneError::new(
-            "--set",
-            key,
-            raw,
-            "expected a dotted key such as numerics.end_time",
-        ));
+        return Err(SceneError::new("--set", key, raw, "expected a dotted key such as numerics.end_time"));
     }
     let raw = raw.trim();
     let value = match toml::from_str::<toml::Table>(&format!("v = {raw}")) {
@@ -82,10 +58,7 @@ pub fn parse_override(text: &str) -> Result<(String, toml::Value), SceneError> {
 
 /// Sets each dotted key in `root` (a table), creating intermediate tables. A numeric
 /// component indexes an array (`bodies.0.velocity`).
-pub fn apply_overrides(
-    root: &mut toml::Value,
-    overrides: &[(String, toml::Value)],
-) -> Result<(), SceneError> {
+pub fn apply_overrides(root: &mut toml::Value, overrides: &[(String, toml::Value)]) -> Result<(), SceneError> {
     for (key, value) in overrides {
         let parts: Vec<&str> = key.split('.').collect();
         let mut cur: &mut toml::Value = root;
@@ -98,26 +71,15 @@ pub fn apply_overrides(
                         t.insert(part.to_string(), value.clone());
                         break;
                     }
-                    t.entry(part.to_string())
-                        .or_insert_with(|| toml::Value::Table(toml::Table::new()))
+                    t.entry(part.to_string()).or_insert_with(|| toml::Value::Table(toml::Table::new()))
                 }
                 toml::Value::Array(a) => {
                     let idx: usize = part.parse().map_err(|_| {
-                        SceneError::new(
-                            "--set",
-                            &here,
-                            part.to_string(),
-                            "expected an array index (0, 1, ...)",
-                        )
+                        SceneError::new("--set", &here, part.to_string(), "expected an array index (0, 1, ...)")
                     })?;
                     let len = a.len();
                     let slot = a.get_mut(idx).ok_or_else(|| {
-                        SceneError::new(
-                            "--set",
-                            &here,
-                            idx.to_string(),
-                            format!("index out of range: the array has {len} entries"),
-                        )
+                        SceneError::new("--set", &here, idx.to_string(), format!("index out of range: the array has {len} entries"))
                     })?;
                     if last {
                         *slot = value.clone();
@@ -126,12 +88,7 @@ pub fn apply_overrides(
                     slot
                 }
                 other => {
-                    return Err(SceneError::new(
-                        "--set",
-                        &here,
-                        other.to_string(),
-                        "cannot set a key below a plain value",
-                    ))
+                    return Err(SceneError::new("--set", &here, other.to_string(), "cannot set a key below a plain value"))
                 }
             };
         }
@@ -143,32 +100,20 @@ impl Scene {
     /// Reads a scene file and applies `key=value` overrides.
     pub fn from_file(path: &Path, overrides: &[String]) -> Result<Scene, SceneError> {
         let label = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| {
-            SceneError::new(&label, "", "", format!("cannot read the scene file: {e}"))
-        })?;
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| SceneError::new(&label, "", "", format!("cannot read the scene file: {e}")))?;
         Scene::from_toml_str(&text, &label, overrides)
     }
 
     /// Parses scene text (`label` names it in errors), applies overrides, and checks values.
-    pub fn from_toml_str(
-        text: &str,
-        label: &str,
-        overrides: &[String],
-    ) -> Result<Scene, SceneError> {
+    pub fn from_toml_str(text: &str, label: &str, overrides: &[String]) -> Result<Scene, SceneError> {
         let table: toml::Table = toml::from_str(text).map_err(|e| syntax_error(label, text, &e))?;
-        let parsed = overrides
-            .iter()
-            .map(|o| parse_override(o))
-            .collect::<Result<Vec<_>, _>>()?;
+        let parsed = overrides.iter().map(|o| parse_override(o)).collect::<Result<Vec<_>, _>>()?;
         Scene::from_table(table, label, &parsed)
     }
 
     /// Typed scene from a TOML table after overrides; runs [`super::validate`].
-    pub fn from_table(
-        table: toml::Table,
-        label: &str,
-        overrides: &[(String, toml::Value)],
-    ) -> Result<Scene, SceneError> {
+    pub fn from_table(table: toml::Table, label: &str, overrides: &[(String, toml::Value)]) -> Result<Scene, SceneError> {
         let mut value = toml::Value::Table(table);
         apply_overrides(&mut value, overrides)?;
         let snapshot = value.clone();
@@ -195,24 +140,12 @@ fn syntax_error(label: &str, text: &str, e: &toml::de::Error) -> SceneError {
         let col = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
         format!("line {line}, column {col}: ")
     });
-    SceneError::new(
-        label,
-        "",
-        "",
-        format!(
-            "{}{msg} (the file is not valid TOML)",
-            loc.unwrap_or_default()
-        ),
-    )
+    SceneError::new(label, "", "", format!("{}{msg} (the file is not valid TOML)", loc.unwrap_or_default()))
 }
 
 /// Turns a serde error at `path` into a SceneError with the key and value spelled out.
 fn typed_error(label: &str, root: &toml::Value, path: &str, msg: &str) -> SceneError {
-    let path = if path == "." {
-        String::new()
-    } else {
-        path.to_string()
-    };
+    let path = if path == "." { String::new() } else { path.to_string() };
     // toml appends "in `table`" on a second line; the path already says where.
     let msg = msg.lines().next().unwrap_or_default();
     let join = |field: &str| {
@@ -227,31 +160,15 @@ fn typed_error(label: &str, root: &toml::Value, path: &str, msg: &str) -> SceneE
     if let Some(field) = backticked(msg, "unknown field `") {
         let key = join(&field);
         let value = lookup(root, &key).map_or("(missing)".to_string(), |v| v.to_string());
-        let valid = msg
-            .split_once(", expected ")
-            .map(|(_, r)| r.to_string())
-            .unwrap_or_default();
-        return SceneError::new(
-            label,
-            key,
-            value,
-            format!("unknown key; valid keys here: {valid}"),
-        );
+        let valid = msg.split_once(", expected ").map(|(_, r)| r.to_string()).unwrap_or_default();
+        return SceneError::new(label, key, value, format!("unknown key; valid keys here: {valid}"));
     }
     if let Some(field) = backticked(msg, "missing field `") {
         return SceneError::new(label, join(&field), "(missing)", "this key is required");
     }
     if let Some(variant) = backticked(msg, "unknown variant `") {
-        let valid = msg
-            .split_once(", expected ")
-            .map(|(_, r)| r.to_string())
-            .unwrap_or_default();
-        return SceneError::new(
-            label,
-            path,
-            format!("\"{variant}\""),
-            format!("not a valid choice; expected {valid}"),
-        );
+        let valid = msg.split_once(", expected ").map(|(_, r)| r.to_string()).unwrap_or_default();
+        return SceneError::new(label, path, format!("\"{variant}\""), format!("not a valid choice; expected {valid}"));
     }
     let value = lookup(root, &path).map_or("(missing)".to_string(), |v| v.to_string());
     SceneError::new(label, path, value, msg.to_string())
@@ -266,12 +183,7 @@ fn backticked(msg: &str, prefix: &str) -> Option<String> {
 /// Finds `a.b[2].c` (or `a.b.2.c`) in a TOML value.
 fn lookup<'a>(root: &'a toml::Value, path: &str) -> Option<&'a toml::Value> {
     let mut cur = root;
-    for part in path
-        .replace('[', ".")
-        .replace(']', "")
-        .split('.')
-        .filter(|p| !p.is_empty())
-    {
+    for part in path.replace('[', ".").replace(']', "").split('.').filter(|p| !p.is_empty()) {
         cur = match cur {
             toml::Value::Table(t) => t.get(part)?,
             toml::Value::Array(a) => a.get(part.parse::<usize>().ok()?)?,

@@ -21,9 +21,7 @@ pub mod as_toml {
         s.serialize_str(&text)
     }
 
-    pub fn deserialize<'de, T: DeserializeOwned, D: Deserializer<'de>>(
-        d: D,
-    ) -> Result<T, D::Error> {
+    pub fn deserialize<'de, T: DeserializeOwned, D: Deserializer<'de>>(d: D) -> Result<T, D::Error> {
         let text = String::deserialize(d)?;
         toml::from_str(&text).map_err(serde::de::Error::custom)
     }
@@ -204,11 +202,7 @@ pub struct Output {
 
 impl Default for Output {
     fn default() -> Self {
-        Self {
-            history_every: 1e-5,
-            frame_every: 1e-3,
-            checkpoint_every: 5e-3,
-        }
+        Self { history_every: 1e-5, frame_every: 1e-3, checkpoint_every: 5e-3 }
     }
 }
 
@@ -414,31 +408,12 @@ pub struct Body {
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Shape {
     /// Axis-aligned box.
-    Box {
-        min: [f64; 3],
-        max: [f64; 3],
-    },
+    Box { min: [f64; 3], max: [f64; 3] },
     /// Circular cylinder; `centre` is the centre of its axis.
-    Cylinder {
-        centre: [f64; 3],
-        radius: f64,
-        length: f64,
-        #[serde(default)]
-        axis: Axis,
-    },
-    Sphere {
-        centre: [f64; 3],
-        radius: f64,
-    },
+    Cylinder { centre: [f64; 3], radius: f64, length: f64, #[serde(default)] axis: Axis },
+    Sphere { centre: [f64; 3], radius: f64 },
     /// Annulus of `inner_radius..outer_radius` and `thickness` along `axis`.
-    Ring {
-        centre: [f64; 3],
-        inner_radius: f64,
-        outer_radius: f64,
-        thickness: f64,
-        #[serde(default)]
-        axis: Axis,
-    },
+    Ring { centre: [f64; 3], inner_radius: f64, outer_radius: f64, thickness: f64, #[serde(default)] axis: Axis },
 }
 
 /// Component expressions in x, y, z; a missing component is 0.

@@ -11,12 +11,7 @@ pub fn validate(scene: &Scene, label: &str) -> Result<(), SceneError> {
         if v.is_finite() && v > 0.0 {
             Ok(())
         } else {
-            Err(SceneError::new(
-                label,
-                key,
-                v.to_string(),
-                "expected a finite number > 0",
-            ))
+            Err(SceneError::new(label, key, v.to_string(), "expected a finite number > 0"))
         }
     };
     positive("numerics.dx", scene.numerics.dx)?;

@@ -13,11 +13,7 @@ pub struct Elastic {
 impl Elastic {
     pub fn new(density: f64, youngs_modulus: f64, poisson_ratio: f64) -> Self {
         let (lambda, mu) = lame(youngs_modulus, poisson_ratio);
-        Self {
-            density,
-            lambda,
-            mu,
-        }
+        Self { density, lambda, mu }
     }
 }
 
@@ -47,12 +43,7 @@ mod tests {
     fn uniaxial_strain_gives_p_wave_modulus() {
         let m = Elastic::new(2350.0, 20.5e9, 0.17);
         let mut s = [0.0; 6];
-        let step = StrainStep {
-            deps: [1e-4, 0.0, 0.0, 0.0, 0.0, 0.0],
-            spin: Matrix3::zeros(),
-            strain: [0.0; 6],
-            dx: 0.01,
-        };
+        let step = StrainStep { deps: [1e-4, 0.0, 0.0, 0.0, 0.0, 0.0], spin: Matrix3::zeros(), strain: [0.0; 6], dx: 0.01 };
         m.update(&mut s, &mut [], &step);
         assert!((s[0] / 1e-4 - m.p_wave_modulus()).abs() < 1e-3);
     }

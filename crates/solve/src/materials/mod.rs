@@ -8,9 +8,9 @@
 
 pub mod elastic;
 
-use nalgebra::Matrix3;
 use rcsph_exchange::tensor::Sym6;
 use rcsph_exchange::{scene::Model, MaterialInstance};
+use nalgebra::Matrix3;
 
 /// The deformation of one material point over one step.
 #[derive(Debug, Clone, Copy)]
@@ -72,10 +72,7 @@ pub fn rotate(t: &Sym6, spin: &Matrix3<f64>) -> Sym6 {
 
 /// Lame constants `(lambda, mu)` from E and nu.
 pub fn lame(e: f64, nu: f64) -> (f64, f64) {
-    (
-        e * nu / ((1.0 + nu) * (1.0 - 2.0 * nu)),
-        e / (2.0 * (1.0 + nu)),
-    )
+    (e * nu / ((1.0 + nu) * (1.0 - 2.0 * nu)), e / (2.0 * (1.0 + nu)))
 }
 
 /// Isotropic elastic stress increment `lambda tr(de) I + 2 mu de`.
@@ -97,16 +94,8 @@ pub fn build(instance: &MaterialInstance, _switches: &Model) -> Box<dyn Material
     use rcsph_exchange::scene::MaterialSpec;
     let s = instance.scale;
     match &instance.spec {
-        MaterialSpec::Elastic(m) => Box::new(elastic::Elastic::new(
-            m.density * s,
-            m.youngs_modulus * s,
-            m.poisson_ratio,
-        )),
+        MaterialSpec::Elastic(m) => Box::new(elastic::Elastic::new(m.density * s, m.youngs_modulus * s, m.poisson_ratio)),
         // Concrete and steel arrive with issue 4; until then they run elastic.
-        other => Box::new(elastic::Elastic::new(
-            other.density() * s,
-            other.youngs_modulus() * s,
-            other.poisson_ratio(),
-        )),
+        other => Box::new(elastic::Elastic::new(other.density() * s, other.youngs_modulus() * s, other.poisson_ratio())),
     }
 }
