@@ -9,6 +9,24 @@ pub mod validate;
 
 pub use load::{apply_overrides, parse_override, SceneError};
 
+/// Serde adapter that stores a scene type as its TOML text. The binary codec (bincode) is not
+/// self-describing, so it cannot decode the scene's optional keys (`skip_serializing_if`) or its
+/// internally tagged enums (`model = ...`, `type = ...`); TOML text round-trips them exactly.
+/// Use as `#[serde(with = "crate::scene::as_toml")]` on a field embedded in a binary file.
+pub mod as_toml {
+    use serde::{de::DeserializeOwned, Deserialize, Deserializer, Serialize, Serializer};
+
+    pub fn serialize<T: Serialize, S: Serializer>(value: &T, s: S) -> Result<S::Ok, S::Error> {
+        let text = toml::to_string(value).map_err(serde::ser::Error::custom)?;
+        s.serialize_str(&text)
+    }
+
+    pub fn deserialize<'de, T: DeserializeOwned, D: Deserializer<'de>>(d: D) -> Result<T, D::Error> {
+        let text = String::deserialize(d)?;
+        toml::from_str(&text).map_err(serde::de::Error::custom)
+    }
+}
+
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
