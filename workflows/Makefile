@@ -5,9 +5,9 @@
 #   make -C workflows variants          the paper's model variants for both specimens + compare
 #   make -C workflows sweep DX="0.025 0.0125 0.01" -j2
 #
-# Interrupted runs continue: `rcsph-solve --resume` picks up the newest checkpoint in the run
-# directory that verifies, so running make again does not start from zero. A run is complete
-# when its summary.json exists (the solver writes it last).
+# Interrupted runs continue: solve-or-resume.sh restarts rcsph-solve from the newest checkpoint
+# of the run directory that verifies, so running make again does not start from zero. A run is
+# complete when its summary.json exists (the solver writes it last).
 
 ROOT   := $(abspath ..)
 BIN    ?= $(ROOT)/target/release
@@ -33,7 +33,7 @@ $(OUT)/$(1)/particles.bin: $(2) | tools
 	@mkdir -p $$(@D)
 	$(PREP) $$< -o $$@ --vtk $(OUT)/$(1)/particles.vtu $(foreach s,$(3),--set $(s))
 $(OUT)/$(1)/run/summary.json: $(OUT)/$(1)/particles.bin
-	$(SOLVE) $$< -o $(OUT)/$(1)/run --resume --threads $(THREADS)
+	./solve-or-resume.sh $(SOLVE) $$< $(OUT)/$(1)/run --threads $(THREADS) --quiet
 $(OUT)/$(1)/post.done: $(OUT)/$(1)/run/summary.json
 	$(POST) $(OUT)/$(1)/run --levels $(4) --frames all
 	@touch $$@
@@ -44,7 +44,10 @@ K2000_LEVELS := 0.005,0.01
 S800_LEVELS  := 0.004,0.008,0.011
 
 # The main command: 25 mm particles, half model, long enough for the peak and the rebound.
-QUICK_SET := numerics.dx=0.025 numerics.end_time=0.04 output.frame_every=0.002 output.checkpoint_every=0.01
+# QUICK_END and QUICK_EXTRA let tests run shorter or with more checkpoints.
+QUICK_END ?= 0.04
+QUICK_EXTRA ?=
+QUICK_SET := numerics.dx=0.025 numerics.end_time=$(QUICK_END) output.frame_every=0.002 output.checkpoint_every=0.01 $(QUICK_EXTRA)
 $(eval $(call case,quick,k2000-4.4.toml,$(QUICK_SET),$(K2000_LEVELS)))
 
 $(eval $(call case,k2000,k2000-4.4.toml,,$(K2000_LEVELS)))
