@@ -43,11 +43,20 @@ impl Tag {
 }
 
 /// A material as the solver instantiates it: a named scene material, with every stiffness,
-/// strength and density multiplied by `scale`.
+/// strength and density multiplied by `scale`, optionally bonded to a `matrix` material that
+/// fills the rest of the particle's cell.
 ///
 /// `scale` is how a bar keeps its real `E A`, `fy A` and mass on a lattice whose particle area
 /// `dx^2` differs from the bar's area (METHOD.md section 5): prep sets
-/// `scale = A_bar / (n_section * dx^2)`. Wave speeds, hence the time step, are unchanged.
+/// `scale = A_bar / (n_section * dx^2)`, the steel area fraction of the bar's cells.
+///
+/// Where that fraction is below 1 the cell also holds the beam's concrete: prep then names the
+/// beam material in `matrix`, and the particle is a composite (rule of mixtures, iso-strain):
+/// stress `scale sigma_spec + (1 - scale) sigma_matrix`, density and P-wave modulus the same
+/// mixture, so the steel part keeps the real bar's `E A`, `fy A` and steel mass while the cell
+/// keeps its concrete (docs/model.md, "Rebar particles: composite cells"). Without a matrix
+/// (`None`, every instance but such rebar, and bars with `scale >= 1`) the particle is the spec
+/// alone scaled by `scale`; its wave speed, hence the time step, is unchanged.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct MaterialInstance {
     /// Scene material name, e.g. `steel`.
@@ -55,19 +64,35 @@ pub struct MaterialInstance {
     #[serde(with = "crate::scene::as_toml")]
     pub spec: MaterialSpec,
     pub scale: f64,
+    /// Name of the scene material (in the embedded scene's `materials`) that fills the fraction
+    /// `1 - scale` of the cell, bonded to `spec`; `None` for a plain instance.
+    #[serde(default)]
+    pub matrix: Option<String>,
 }
 
 impl MaterialInstance {
-    /// Name with the scale, e.g. `steel x1.327`, when scaled.
+    /// Name with the scale, e.g. `steel x1.327`, when scaled, and the matrix of a composite,
+    /// e.g. `steel x0.0230 + concrete`.
     pub fn label(&self) -> String {
-        if self.scale == 1.0 {
+        let own = if self.scale == 1.0 {
             self.name.clone()
         } else {
             format!("{} x{:.4}", self.name, self.scale)
+        };
+        match &self.matrix {
+            Some(m) => format!("{own} + {m}"),
+            None => own,
         }
     }
+    /// Density of the instance's own part: the spec's density times `scale` (for a composite,
+    /// the steel part's mass per cell volume).
     pub fn density(&self) -> f64 {
         self.spec.density() * self.scale
+    }
+    /// Density of the whole cell: [`Self::density`] plus, for a composite, `(1 - scale)` times
+    /// the density of `matrix` (the spec of the material named by [`Self::matrix`]).
+    pub fn cell_density(&self, matrix: Option<&MaterialSpec>) -> f64 {
+        self.density() + matrix.map_or(0.0, |m| (1.0 - self.scale) * m.density())
     }
 }
 
@@ -120,6 +145,14 @@ impl ParticleSet {
         if let Some(m) = self.material.iter().find(|&&m| m as usize >= self.materials.len()) {
             return Err(format!("material index {m} out of range (0..{})", self.materials.len()));
         }
+        for (i, inst) in self.materials.iter().enumerate() {
+            if let Some(m) = inst.matrix.as_deref().filter(|m| !self.scene.materials.contains_key(*m)) {
+                return Err(format!(
+                    "material instance {i} (`{}`): matrix `{m}` is not one of the scene's materials",
+                    inst.label()
+                ));
+            }
+        }
         if let Some(c) = self.clamp.iter().find(|&&c| c != NO_CLAMP && c as usize >= self.scene.clamps.len()) {
             return Err(format!("clamp index {c} out of range (0..{})", self.scene.clamps.len()));
         }
@@ -145,6 +178,7 @@ mod tests {
                 name: "c".into(),
                 spec,
                 scale: 1.0 / 3.0,
+                matrix: Some("c".into()),
             }],
             position: vec![[0.1, 0.2, 0.3]],
             velocity: vec![[0.0; 3]],

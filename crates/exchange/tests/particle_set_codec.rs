@@ -19,6 +19,7 @@ fn particle_set_with_scene_round_trips_exactly() {
             name: name.clone(),
             spec: spec.clone(),
             scale: 1.0 + i as f64 / 3.0,
+            matrix: (i == 1).then(|| "concrete".to_string()),
         })
         .collect();
     let n = 7;

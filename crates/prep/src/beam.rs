@@ -6,7 +6,9 @@
 //! `x = k * spacing` for |x| <= extent (default span/2), their centreline `cover + D/2` inside
 //! each face; each of the four legs picks its (x, normal) cross-section the same way and runs
 //! between the outermost lines of the legs across it. A particle claimed by a main bar stays a
-//! main bar. Every bar and every leg has its own material instance scaled by [`rebar::scale`].
+//! main bar. Every bar and every leg has its own material instance scaled by [`rebar::scale`];
+//! where that steel fraction is below 1 the cell keeps the beam's concrete as the instance's
+//! matrix ([`rebar::matrix`]).
 
 use crate::draft::Draft;
 use crate::lattice::{self, bar_section};
@@ -72,11 +74,8 @@ pub fn build(b: &Beam, scene: &Scene, draft: &mut Draft, label: &str) -> Result<
             owner[iy * nz + iz] = Some(i);
         }
         let spec = &scene.materials[&bar.material];
-        let inst = draft.own_instance(
-            &bar.material,
-            spec,
-            rebar::scale(bar.diameter, sec.len(), dx),
-        );
+        let f = rebar::scale(bar.diameter, sec.len(), dx);
+        let inst = draft.own_instance(&bar.material, spec, f, rebar::matrix(f, &b.material));
         for ix in 0..nx {
             for &(iy, iz) in &sec {
                 mat[idx(ix, iy, iz)] = inst;
@@ -141,8 +140,8 @@ pub fn build(b: &Beam, scene: &Scene, draft: &mut Draft, label: &str) -> Result<
             let mut legs = Vec::new();
             // Bottom and top run along y; left and right along z. Horizontal legs claim corners.
             for (sec, along) in [(&bottom, 1usize), (&top, 1), (&left, 2), (&right, 2)] {
-                let inst =
-                    draft.own_instance(&s.material, spec, rebar::scale(s.diameter, sec.len(), dx));
+                let f = rebar::scale(s.diameter, sec.len(), dx);
+                let inst = draft.own_instance(&s.material, spec, f, rebar::matrix(f, &b.material));
                 for &(ix, n) in sec.iter() {
                     let run = if along == 1 { y_lo..=y_hi } else { z_lo..=z_hi };
                     for a in run {

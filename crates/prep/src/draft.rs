@@ -1,6 +1,6 @@
 //! The particle set while it is being built: structure of arrays plus the material instances.
 //! Volumes and masses are filled in one place, [`Draft::finish`], from `dx^3` and each
-//! instance's scaled density.
+//! instance's cell density (scaled density, plus the matrix of a composite rebar cell).
 
 use rcsph_exchange::particles::NO_CLAMP;
 use rcsph_exchange::scene::MaterialSpec;
@@ -43,15 +43,23 @@ impl Draft {
         {
             return i as u16;
         }
-        self.own_instance(name, spec, scale)
+        self.own_instance(name, spec, scale, None)
     }
     /// A new instance of its own (one per bar and per link leg, so their particles can be told
-    /// apart by material index).
-    pub fn own_instance(&mut self, name: &str, spec: &MaterialSpec, scale: f64) -> u16 {
+    /// apart by material index), with the scene material `matrix` filling the rest of the cell
+    /// of a composite (see [`MaterialInstance`]).
+    pub fn own_instance(
+        &mut self,
+        name: &str,
+        spec: &MaterialSpec,
+        scale: f64,
+        matrix: Option<&str>,
+    ) -> u16 {
         self.materials.push(MaterialInstance {
             name: name.to_string(),
             spec: spec.clone(),
             scale,
+            matrix: matrix.map(str::to_string),
         });
         (self.materials.len() - 1) as u16
     }
@@ -62,13 +70,19 @@ impl Draft {
         self.tag.push(tag);
         self.clamp.push(NO_CLAMP);
     }
-    /// The finished particle set: volume `dx^3`, mass `rho * scale * dx^3`.
+    /// The finished particle set: volume `dx^3`, mass `rho * scale * dx^3`, plus
+    /// `rho_matrix * (1 - scale) * dx^3` for a composite (the matrix named in `scene`).
     pub fn finish(self, scene: Scene) -> ParticleSet {
         let v = self.dx.powi(3);
+        let cell: Vec<f64> = self
+            .materials
+            .iter()
+            .map(|m| m.cell_density(m.matrix.as_ref().map(|k| &scene.materials[k])))
+            .collect();
         let mass = self
             .material
             .iter()
-            .map(|&m| self.materials[m as usize].density() * v)
+            .map(|&m| cell[m as usize] * v)
             .collect();
         ParticleSet {
             scene,

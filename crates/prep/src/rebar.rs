@@ -4,9 +4,16 @@
 //! A bar of area `A` is stood for by the `n` lattice particles of its cross-section (see
 //! [`crate::lattice::bar_section`]), whose area is `n dx^2`, rarely `A`. Each bar (and each
 //! link leg) therefore gets its own material instance with `scale = A / (n dx^2)`: the solver
-//! multiplies E, the strengths and the density by it, so the section's `E A`, `fy A` and mass
-//! per length are the real bar's while its wave speed (and the time step) stay those of steel.
-//! [`report`] measures the result from the particle arrays alone, so a test of it checks the
+//! multiplies E, the strengths and the density of the steel by it, so the section's steel
+//! `E A`, `fy A` and mass per length are the real bar's.
+//!
+//! That scale is the steel area fraction of the bar's cells. Where it is below 1 the rest of
+//! each cell is the beam's concrete: the instance names it as its `matrix` ([`matrix`]) and the
+//! solver treats the particle as a bonded mixture (docs/model.md, "Rebar particles: composite
+//! cells"), so the cell keeps its concrete and its density and wave speed stay near the
+//! concrete's around it. (Pure scaled steel, the reading before, made D6 links at dx = 25 mm
+//! particles of density ~180 kg/m^3 in 2350 kg/m^3 concrete, which went unstable.)
+//! [`report`] measures the steel part from the particle arrays alone, so a test of it checks the
 //! whole chain (selection, scale, no gaps, no particles lost to other bars).
 
 use rcsph_exchange::ParticleSet;
@@ -54,6 +61,13 @@ pub fn scale(diameter: f64, n_section: usize, dx: f64) -> f64 {
     area(diameter) / (n_section as f64 * dx * dx)
 }
 
+/// The matrix of a bar cell of steel fraction `scale`: the beam material `beam_material` where
+/// the steel does not fill the cell (`scale < 1`), none where it fills or overfills it (then the
+/// particle is scaled steel alone, as a bar larger than a cell has no concrete inside).
+pub fn matrix(scale: f64, beam_material: &str) -> Option<&str> {
+    (scale < 1.0).then_some(beam_material)
+}
+
 /// Discretised against real, for one bar or link.
 #[derive(Debug, Clone)]
 pub struct RebarReport {
@@ -69,6 +83,8 @@ pub struct RebarReport {
     pub ea_real: f64,
     pub fya: Option<f64>,
     pub fya_real: Option<f64>,
+    /// Steel mass: `scale rho_steel dx^3` summed over the particles (a composite cell's concrete
+    /// is not counted).
     pub mass: f64,
     pub mass_real: f64,
 }
@@ -104,7 +120,7 @@ pub fn report(set: &ParticleSet, rebars: &[Rebar]) -> Vec<RebarReport> {
                 let mut slices: BTreeMap<i64, usize> = BTreeMap::new();
                 let (lo, hi) = leg.interior;
                 for &k in &by_instance[leg.instance as usize] {
-                    mass += set.mass[k];
+                    mass += inst.density() * set.volume[k];
                     let c = set.position[k][leg.along];
                     if c >= lo - 1e-9 * dx && c <= hi + 1e-9 * dx {
                         *slices.entry(((c - lo) / dx).round() as i64).or_default() += 1;

@@ -33,6 +33,16 @@ fn eng(v: f64, unit: &str) -> String {
     format!("{s:.4} {p}{unit}")
 }
 
+/// The line a material instance is counted under: `steel (von_mises)`, and for composite
+/// rebar cells `steel (von_mises) + concrete` (their mass includes the cell's concrete).
+fn group(inst: &rcsph_exchange::MaterialInstance) -> String {
+    let own = format!("{} ({})", inst.name, inst.spec.model_name());
+    match &inst.matrix {
+        Some(m) => format!("{own} + {m}"),
+        None => own,
+    }
+}
+
 pub fn render(p: &Prepared) -> String {
     let set = &p.set;
     let sc = &set.scene;
@@ -78,17 +88,12 @@ pub fn render(p: &Prepared) -> String {
     let mut by_mat: BTreeMap<String, (usize, usize, f64)> = BTreeMap::new();
     for (k, &m) in set.material.iter().enumerate() {
         let inst = &set.materials[m as usize];
-        let e = by_mat
-            .entry(format!("{} ({})", inst.name, inst.spec.model_name()))
-            .or_default();
+        let e = by_mat.entry(group(inst)).or_default();
         e.0 += 1;
         e.2 += set.mass[k];
     }
     for inst in &set.materials {
-        by_mat
-            .entry(format!("{} ({})", inst.name, inst.spec.model_name()))
-            .or_default()
-            .1 += 1;
+        by_mat.entry(group(inst)).or_default().1 += 1;
     }
     for (name, (n, inst, m)) in &by_mat {
         let _ = writeln!(
@@ -117,8 +122,10 @@ pub fn render(p: &Prepared) -> String {
         let _ = writeln!(
             w,
             "rebar (full model): each bar and link leg has its own steel instance with scale = A_bar / (n dx^2),\n\
-             \x20 n = particles in its cross-section; E, strengths and density are scaled, so E A, fy A and mass per\n\
-             \x20 length are the real bar's and the wave speed is steel's. EA and fyA: weakest cross-section."
+             \x20 n = particles in its cross-section; E, strengths and density of the steel are scaled, so E A, fy A\n\
+             \x20 and steel mass per length are the real bar's. Where scale < 1 the rest of each cell is the beam's\n\
+             \x20 concrete, bonded to the steel (composite particle: stress, density and stiffness by the rule of\n\
+             \x20 mixtures). EA and fyA: weakest cross-section; mass: the steel part."
         );
         let _ = writeln!(
             w,

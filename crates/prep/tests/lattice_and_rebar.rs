@@ -214,7 +214,8 @@ fn bars_keep_ea_fya_and_mass_within_one_percent() {
             let (mut mass, mut ea_len) = (0.0, 0.0);
             for k in (0..s.len()).filter(|&k| s.tag[k] == Tag::MainBar) {
                 let inst = &s.materials[s.material[k] as usize];
-                mass += s.mass[k];
+                // The steel part of the cell (a composite cell also holds concrete).
+                mass += inst.density() * s.volume[k];
                 ea_len += inst.spec.youngs_modulus() * inst.scale * s.volume[k];
             }
             let ctx = format!("D{} at dx {dx}", d * 1e3);
@@ -318,6 +319,55 @@ fn bars_are_on_their_axes() {
             assert!(
                 cy.abs() <= y.abs() + 1e-12 && (cz - 0.125).abs() <= (z - 0.125f64).abs() + 1e-12,
                 "moved inwards, not into the cover"
+            );
+        }
+    }
+}
+
+/// The whole K2000 beam (full model) weighs its nominal mass, concrete plus real steel, within
+/// 2 %, also on lattices coarse enough that every bar and link cell is mostly concrete
+/// (D6 links at dx = 25 mm have a steel fraction of 0.02-0.05): those cells are composite and
+/// keep their concrete. (Cells of scaled steel alone made the beam 11 % light at 25 mm.)
+#[test]
+fn beam_keeps_its_nominal_mass_with_composite_rebar_cells() {
+    for dx in [0.025, 0.0125, 0.01] {
+        let p = prep(
+            "k2000-4.4.toml",
+            &[&format!("numerics.dx={dx}"), "model.symmetry=none"],
+        );
+        let err = p.full_mass / p.nominal_mass - 1.0;
+        // What the cells of steel alone (no matrix) would have weighed, for the record (the set
+        // is the full model: no symmetry cut).
+        let s = &p.set;
+        let matrix: f64 = (0..s.len())
+            .filter_map(|k| {
+                let inst = &s.materials[s.material[k] as usize];
+                inst.matrix
+                    .as_ref()
+                    .map(|m| (1.0 - inst.scale) * s.scene.materials[m].density() * s.volume[k])
+            })
+            .sum();
+        println!(
+            "dx {dx}: full mass {:.4} kg, nominal {:.4} kg, {:+.3} % (steel-only cells: {:+.3} %)",
+            p.full_mass,
+            p.nominal_mass,
+            100.0 * err,
+            100.0 * ((p.full_mass - matrix) / p.nominal_mass - 1.0)
+        );
+        assert!(
+            err.abs() < 0.02,
+            "dx {dx}: mass {} vs nominal {}",
+            p.full_mass,
+            p.nominal_mass
+        );
+        // Every bar and link cell below a full steel area is steel plus the beam's concrete.
+        for k in (0..s.len()).filter(|&k| s.tag[k].is_rebar()) {
+            let inst = &s.materials[s.material[k] as usize];
+            assert_eq!(
+                inst.matrix.as_deref(),
+                (inst.scale < 1.0).then_some("concrete"),
+                "dx {dx}: {}",
+                inst.label()
             );
         }
     }

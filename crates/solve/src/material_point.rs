@@ -170,6 +170,7 @@ impl Point {
             name: "material".into(),
             spec: spec.clone(),
             scale,
+            matrix: None,
         };
         Self::new(
             materials::build(&instance, model),
@@ -405,6 +406,7 @@ pub fn load(path: &Path) -> Result<Config> {
         name: "material".into(),
         spec: raw.material,
         scale: raw.scale,
+        matrix: None,
     };
     Ok(Config {
         instance,

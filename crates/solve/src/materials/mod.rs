@@ -321,6 +321,7 @@ mod tests {
             name: "c".into(),
             spec: MaterialSpec::Dppc(concrete()),
             scale: 1.0,
+            matrix: None,
         };
         let all = build(&inst, &Model::default());
         let off = Model {

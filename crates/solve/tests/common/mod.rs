@@ -68,6 +68,7 @@ pub fn particle_set(scene: Scene, parts: Vec<Part>) -> ParticleSet {
             name: name.clone(),
             spec: spec.clone(),
             scale: 1.0,
+            matrix: None,
         })
         .collect();
     let mut set = ParticleSet {
