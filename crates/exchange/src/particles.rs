@@ -152,6 +152,13 @@ impl ParticleSet {
                     inst.label()
                 ));
             }
+            if inst.matrix.is_some() && !(inst.scale > 0.0 && inst.scale < 1.0) {
+                return Err(format!(
+                    "material instance {i} (`{}`): scale {} of a composite must be in (0, 1)",
+                    inst.label(),
+                    inst.scale
+                ));
+            }
         }
         if let Some(c) = self.clamp.iter().find(|&&c| c != NO_CLAMP && c as usize >= self.scene.clamps.len()) {
             return Err(format!("clamp index {c} out of range (0..{})", self.scene.clamps.len()));

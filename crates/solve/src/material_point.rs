@@ -173,7 +173,7 @@ impl Point {
             matrix: None,
         };
         Self::new(
-            materials::build(&instance, model),
+            materials::build(&instance, None, model),
             dx,
             stress_scale(spec) * scale,
         )

@@ -219,7 +219,7 @@ impl Solver {
         let materials: Vec<_> = set
             .materials
             .iter()
-            .map(|m| materials::build(m, &scene.model))
+            .map(|m| materials::build_in(m, &scene.materials, &scene.model))
             .collect();
         let h0 = scene.numerics.eta * scene.numerics.dx;
         let order = cell_order(&set.position, kernel::SUPPORT * h0);
@@ -258,7 +258,7 @@ impl Solver {
         let materials: Vec<_> = ck
             .materials
             .iter()
-            .map(|m| materials::build(m, &scene.model))
+            .map(|m| materials::build_in(m, &scene.materials, &scene.model))
             .collect();
         let mut s = Self::assemble(scene, ck.materials, materials, ck.state, ck.impactor)?;
         s.clock = ck.clock;

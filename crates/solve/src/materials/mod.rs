@@ -5,7 +5,11 @@
 //! Cauchy stress back. Whatever history a model needs (effective stress, plastic strains, damage)
 //! lives in a per-particle slice of `history_len()` numbers that the model alone reads and writes;
 //! a model that needs none (elastic) stores none.
+//!
+//! A rebar cell that is partly steel and partly concrete is one [`composite::Composite`] of two
+//! built models (see [`build`]).
 
+pub mod composite;
 pub mod dppc;
 pub mod elastic;
 pub mod von_mises;
@@ -213,17 +217,88 @@ pub fn check(spec: &rcsph_exchange::scene::MaterialSpec) -> Result<(), Parameter
     Ok(())
 }
 
-/// Builds the model for one material instance under the scene's `[model]` switches.
+/// Checks a material instance as [`build`] reads it: its spec and, for a composite, the
+/// matrix spec pass [`check`] (the key is then relative to the matrix material's table), the
+/// scale is a finite number > 0, and below 1 where there is a matrix (the fraction `1 - scale`
+/// of the cell is the matrix's).
+pub fn check_instance(
+    instance: &MaterialInstance,
+    matrix: Option<&rcsph_exchange::scene::MaterialSpec>,
+) -> Result<(), ParameterError> {
+    check(&instance.spec)?;
+    let s = instance.scale;
+    if !(s.is_finite() && s > 0.0) {
+        return Err(ParameterError {
+            key: "scale",
+            value: s,
+            expected: "expected a finite number > 0",
+        });
+    }
+    if let Some(m) = matrix {
+        if s >= 1.0 {
+            return Err(ParameterError {
+                key: "scale",
+                value: s,
+                expected: "expected less than 1 in a composite (the matrix fills 1 - scale)",
+            });
+        }
+        check(m)?;
+    }
+    Ok(())
+}
+
+/// Builds the model for one material instance under the scene's `[model]` switches: the spec
+/// scaled by `instance.scale`, or, where the instance has a matrix (`matrix` is the spec of the
+/// scene material that `instance.matrix` names), a [`composite::Composite`] of the spec scaled
+/// by `scale` and the matrix scaled by `1 - scale`.
 ///
 /// `scale` multiplies every quantity with the units of stress (E, strengths, hardening moduli),
 /// the density and the fracture energy, and leaves nu alone. Every stress-strain curve is then
 /// the unscaled one with its stress axis stretched by `scale`: the strains at the tensile peak
 /// `st/E`, at the end of softening `2 G_f/(st dx)` and of crushing `(E/sc)/10000` are unchanged,
-/// and so are the wave speeds. The spec is assumed to pass [`check`].
-pub fn build(instance: &MaterialInstance, switches: &Model) -> Box<dyn Material> {
-    use rcsph_exchange::scene::MaterialSpec;
+/// and so are the wave speeds of a plain instance (a composite's is the mixture's). The specs
+/// are assumed to pass [`check_instance`].
+pub fn build(
+    instance: &MaterialInstance,
+    matrix: Option<&rcsph_exchange::scene::MaterialSpec>,
+    switches: &Model,
+) -> Box<dyn Material> {
     let s = instance.scale;
-    match &instance.spec {
+    match matrix {
+        None => build_spec(&instance.spec, s, switches),
+        Some(m) => Box::new(composite::Composite::new(
+            build_spec(&instance.spec, s, switches),
+            build_spec(m, 1.0 - s, switches),
+        )),
+    }
+}
+
+/// [`build`] with the matrix looked up by name among the scene's materials (the scene embedded
+/// in the particle set or checkpoint, which `ParticleSet::check` has checked holds it).
+pub fn build_in(
+    instance: &MaterialInstance,
+    scene_materials: &std::collections::BTreeMap<String, rcsph_exchange::scene::MaterialSpec>,
+    switches: &Model,
+) -> Box<dyn Material> {
+    let matrix = instance.matrix.as_ref().map(|k| {
+        scene_materials.get(k).unwrap_or_else(|| {
+            panic!(
+                "matrix `{k}` of `{}` is not a scene material",
+                instance.label()
+            )
+        })
+    });
+    build(instance, matrix, switches)
+}
+
+/// The model of one spec with every stress-like quantity and the density multiplied by `s`.
+fn build_spec(
+    spec: &rcsph_exchange::scene::MaterialSpec,
+    s: f64,
+    switches: &Model,
+) -> Box<dyn Material> {
+    use rcsph_exchange::scene::MaterialSpec;
+    match spec {
         MaterialSpec::Elastic(m) => Box::new(elastic::Elastic::new(
             m.density * s,
             m.youngs_modulus * s,
@@ -323,7 +398,7 @@ mod tests {
             scale: 1.0,
             matrix: None,
         };
-        let all = build(&inst, &Model::default());
+        let all = build(&inst, None, &Model::default());
         let off = Model {
             cap: false,
             compression_damage: false,
@@ -331,13 +406,14 @@ mod tests {
             ..Model::default()
         };
         assert_eq!(all.history_len(), 13);
-        assert_eq!(build(&inst, &off).history_len(), 7);
+        assert_eq!(build(&inst, None, &off).history_len(), 7);
         // Scale multiplies stiffness and density (P-wave speed unchanged).
         let scaled = build(
             &MaterialInstance {
                 scale: 2.0,
                 ..inst.clone()
             },
+            None,
             &off,
         );
         assert!((scaled.p_wave_modulus() / all.p_wave_modulus() - 2.0).abs() < 1e-12);
