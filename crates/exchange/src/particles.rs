@@ -200,4 +200,36 @@ mod tests {
             decode(FileKind::ParticleSet, &bytes, std::path::Path::new("p.bin")).unwrap();
         assert_eq!(back, set);
     }
+
+    #[test]
+    fn check_rejects_an_unknown_matrix_and_a_composite_scale_outside_0_1() {
+        let text = "title = \"t\"\n[numerics]\ndx = 0.01\n[materials.c]\nmodel = \"elastic\"\ndensity = 2350.0\n\
+                    youngs_modulus = 2.05e10\npoisson_ratio = 0.17\n[[bodies]]\nmaterial = \"c\"\n\
+                    shape = { type = \"sphere\", centre = [0.0, 0.0, 0.1], radius = 0.1 }\n";
+        let scene = Scene::from_toml_str(text, "t", &[]).unwrap();
+        let inst = MaterialInstance {
+            name: "c".into(),
+            spec: scene.materials["c"].clone(),
+            scale: 0.25,
+            matrix: Some("c".into()),
+        };
+        // Cell density of a composite: own part plus (1 - scale) of the matrix.
+        assert_eq!(inst.cell_density(Some(&scene.materials["c"])), 2350.0);
+        let set = |inst: MaterialInstance| ParticleSet {
+            scene: scene.clone(),
+            materials: vec![inst],
+            position: vec![[0.0; 3]],
+            velocity: vec![[0.0; 3]],
+            volume: vec![1e-6],
+            mass: vec![2.35e-3],
+            material: vec![0],
+            tag: vec![Tag::Body],
+            clamp: vec![NO_CLAMP],
+        };
+        assert_eq!(set(inst.clone()).check(), Ok(()));
+        let e = set(MaterialInstance { matrix: Some("mortar".into()), ..inst.clone() }).check();
+        assert!(e.unwrap_err().contains("matrix `mortar`"));
+        let e = set(MaterialInstance { scale: 1.5, ..inst }).check();
+        assert!(e.unwrap_err().contains("must be in (0, 1)"));
+    }
 }

@@ -18,7 +18,8 @@ fn particle_set_with_scene_round_trips_exactly() {
         .map(|(i, (name, spec))| MaterialInstance {
             name: name.clone(),
             spec: spec.clone(),
-            scale: 1.0 + i as f64 / 3.0,
+            // Steel (i = 1) as a composite cell: fraction below 1, concrete as matrix.
+            scale: if i == 1 { 0.0226 } else { 1.0 + i as f64 / 3.0 },
             matrix: (i == 1).then(|| "concrete".to_string()),
         })
         .collect();
