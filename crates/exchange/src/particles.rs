@@ -43,11 +43,20 @@ impl Tag {
 }
 
 /// A material as the solver instantiates it: a named scene material, with every stiffness,
-/// strength and density multiplied by `scale`.
+/// strength and density multiplied by `scale`, optionally bonded to a `matrix` material that
+/// fills the rest of the particle's cell.
 ///
 /// `scale` is how a bar keeps its real `E A`, `fy A` and mass on a lattice whose particle area
 /// `dx^2` differs from the bar's area (METHOD.md section 5): prep sets
-/// `scale = A_bar / (n_section * dx^2)`. Wave speeds, hence the time step, are unchanged.
+/// `scale = A_bar / (n_section * dx^2)`, the steel area fraction of the bar's cells.
+///
+/// Where that fraction is below 1 the cell also holds the beam's concrete: prep then names the
+/// beam material in `matrix`, and the particle is a composite (rule of mixtures, iso-strain):
+/// stress `scale sigma_spec + (1 - scale) sigma_matrix`, density and P-wave modulus the same
+/// mixture, so the steel part keeps the real bar's `E A`, `fy A` and steel mass while the cell
+/// keeps its concrete (docs/model.md, "Rebar particles: composite cells"). Without a matrix
+/// (`None`, every instance but such rebar, and bars with `scale >= 1`) the particle is the spec
+/// alone scaled by `scale`; its wave speed, hence the time step, is unchanged.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct MaterialInstance {
     /// Scene material name, e.g. `steel`.
@@ -55,19 +64,35 @@ pub struct MaterialInstance {
     #[serde(with = "crate::scene::as_toml")]
     pub spec: MaterialSpec,
     pub scale: f64,
+    /// Name of the scene material (in the embedded scene's `materials`) that fills the fraction
+    /// `1 - scale` of the cell, bonded to `spec`; `None` for a plain instance.
+    #[serde(default)]
+    pub matrix: Option<String>,
 }
 
 impl MaterialInstance {
-    /// Name with the scale, e.g. `steel x1.327`, when scaled.
+    /// Name with the scale, e.g. `steel x1.327`, when scaled, and the matrix of a composite,
+    /// e.g. `steel x0.0230 + concrete`.
     pub fn label(&self) -> String {
-        if self.scale == 1.0 {
+        let own = if self.scale == 1.0 {
             self.name.clone()
         } else {
             format!("{} x{:.4}", self.name, self.scale)
+        };
+        match &self.matrix {
+            Some(m) => format!("{own} + {m}"),
+            None => own,
         }
     }
+    /// Density of the instance's own part: the spec's density times `scale` (for a composite,
+    /// the steel part's mass per cell volume).
     pub fn density(&self) -> f64 {
         self.spec.density() * self.scale
+    }
+    /// Density of the whole cell: [`Self::density`] plus, for a composite, `(1 - scale)` times
+    /// the density of `matrix` (the spec of the material named by [`Self::matrix`]).
+    pub fn cell_density(&self, matrix: Option<&MaterialSpec>) -> f64 {
+        self.density() + matrix.map_or(0.0, |m| (1.0 - self.scale) * m.density())
     }
 }
 
@@ -120,6 +145,21 @@ impl ParticleSet {
         if let Some(m) = self.material.iter().find(|&&m| m as usize >= self.materials.len()) {
             return Err(format!("material index {m} out of range (0..{})", self.materials.len()));
         }
+        for (i, inst) in self.materials.iter().enumerate() {
+            if let Some(m) = inst.matrix.as_deref().filter(|m| !self.scene.materials.contains_key(*m)) {
+                return Err(format!(
+                    "material instance {i} (`{}`): matrix `{m}` is not one of the scene's materials",
+                    inst.label()
+                ));
+            }
+            if inst.matrix.is_some() && !(inst.scale > 0.0 && inst.scale < 1.0) {
+                return Err(format!(
+                    "material instance {i} (`{}`): scale {} of a composite must be in (0, 1)",
+                    inst.label(),
+                    inst.scale
+                ));
+            }
+        }
         if let Some(c) = self.clamp.iter().find(|&&c| c != NO_CLAMP && c as usize >= self.scene.clamps.len()) {
             return Err(format!("clamp index {c} out of range (0..{})", self.scene.clamps.len()));
         }
@@ -145,6 +185,7 @@ mod tests {
                 name: "c".into(),
                 spec,
                 scale: 1.0 / 3.0,
+                matrix: Some("c".into()),
             }],
             position: vec![[0.1, 0.2, 0.3]],
             velocity: vec![[0.0; 3]],
@@ -158,5 +199,37 @@ mod tests {
         let back: ParticleSet =
             decode(FileKind::ParticleSet, &bytes, std::path::Path::new("p.bin")).unwrap();
         assert_eq!(back, set);
+    }
+
+    #[test]
+    fn check_rejects_an_unknown_matrix_and_a_composite_scale_outside_0_1() {
+        let text = "title = \"t\"\n[numerics]\ndx = 0.01\n[materials.c]\nmodel = \"elastic\"\ndensity = 2350.0\n\
+                    youngs_modulus = 2.05e10\npoisson_ratio = 0.17\n[[bodies]]\nmaterial = \"c\"\n\
+                    shape = { type = \"sphere\", centre = [0.0, 0.0, 0.1], radius = 0.1 }\n";
+        let scene = Scene::from_toml_str(text, "t", &[]).unwrap();
+        let inst = MaterialInstance {
+            name: "c".into(),
+            spec: scene.materials["c"].clone(),
+            scale: 0.25,
+            matrix: Some("c".into()),
+        };
+        // Cell density of a composite: own part plus (1 - scale) of the matrix.
+        assert_eq!(inst.cell_density(Some(&scene.materials["c"])), 2350.0);
+        let set = |inst: MaterialInstance| ParticleSet {
+            scene: scene.clone(),
+            materials: vec![inst],
+            position: vec![[0.0; 3]],
+            velocity: vec![[0.0; 3]],
+            volume: vec![1e-6],
+            mass: vec![2.35e-3],
+            material: vec![0],
+            tag: vec![Tag::Body],
+            clamp: vec![NO_CLAMP],
+        };
+        assert_eq!(set(inst.clone()).check(), Ok(()));
+        let e = set(MaterialInstance { matrix: Some("mortar".into()), ..inst.clone() }).check();
+        assert!(e.unwrap_err().contains("matrix `mortar`"));
+        let e = set(MaterialInstance { scale: 1.5, ..inst }).check();
+        assert!(e.unwrap_err().contains("must be in (0, 1)"));
     }
 }
