@@ -1,0 +1,101 @@
+//! Stability at the extremes (issue 7): every run either completes with an energy error under
+//! 5% and only finite values, or stops with the solver's instability error (exit 3, naming the
+//! step). Never a NaN in the output, never a panic, never a hang.
+
+use rcsph_e2e::*;
+use std::path::Path;
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+/// How one extreme run ended.
+#[derive(Debug, PartialEq)]
+enum Outcome {
+    Completed { energy_error: f64 },
+    Unstable,
+}
+
+fn scene() -> String {
+    root().join("tests/scenes/small-beam.toml").display().to_string()
+}
+
+/// prep with `prep_set`, solve with `solve_set` (or the solver's `--end-time`), check the outcome.
+fn extreme(name: &str, prep_set: &[&str], end_time: Option<f64>) -> Outcome {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("p.bin");
+    let mut args = vec![scene(), "-o".into(), p.display().to_string()];
+    for s in prep_set {
+        args.push("--set".into());
+        args.push(s.to_string());
+    }
+    let a: Vec<&str> = args.iter().map(String::as_str).collect();
+    run_ok("rcsph-prep", &a);
+    let run = dir.path().join("run");
+    let mut cmd = Command::new(tool("rcsph-solve"));
+    cmd.arg(&p).arg("-o").arg(&run).args(["--threads", "2", "--quiet"]);
+    if let Some(t) = end_time {
+        cmd.args(["--end-time", &t.to_string()]);
+    }
+    let mut child = cmd.stderr(Stdio::piped()).stdout(Stdio::null()).spawn().unwrap();
+    let deadline = Instant::now() + Duration::from_secs(240);
+    let status = loop {
+        if let Some(s) = child.try_wait().unwrap() {
+            break s;
+        }
+        if Instant::now() > deadline {
+            let _ = child.kill();
+            panic!("{name}: the solver hung (no exit within 240 s)");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    let mut stderr = String::new();
+    use std::io::Read;
+    child.stderr.take().unwrap().read_to_string(&mut stderr).unwrap();
+    assert!(!stderr.contains("panicked"), "{name}: panic\n{stderr}");
+    assert_history_finite(name, &run);
+    match status.code() {
+        Some(0) => {
+            let err = column(&run, "energy_error").iter().fold(0.0f64, |a, b| a.max(b.abs()));
+            assert!(err < 0.05, "{name}: completed with energy error {err}");
+            Outcome::Completed { energy_error: err }
+        }
+        Some(3) => {
+            assert!(stderr.contains("step"), "{name}: instability message names no step:\n{stderr}");
+            Outcome::Unstable
+        }
+        other => panic!("{name}: exit {other:?}\n{stderr}"),
+    }
+}
+
+fn assert_history_finite(name: &str, run: &Path) {
+    let (_, rows) = read_history(run);
+    assert!(!rows.is_empty(), "{name}: empty history");
+    for (k, r) in rows.iter().enumerate() {
+        assert!(r.iter().all(|v| v.is_finite()), "{name}: non-finite value in history row {k}");
+    }
+}
+
+macro_rules! extreme_test {
+    ($fn:ident, [$($set:expr),*], $end:expr) => {
+        #[test]
+        fn $fn() {
+            let o = extreme(stringify!($fn), &[$($set),*], $end);
+            println!("{}: {o:?}", stringify!($fn));
+        }
+    };
+}
+
+extreme_test!(impact_speed_0_1, ["impactor.velocity=0.1"], None);
+extreme_test!(impact_speed_50, ["impactor.velocity=50.0"], Some(0.001));
+extreme_test!(impactor_30_kg, ["impactor.mass=30.0"], None);
+extreme_test!(impactor_3000_kg, ["impactor.mass=3000.0"], None);
+extreme_test!(poisson_0, ["materials.concrete.poisson_ratio=0.0"], None);
+extreme_test!(poisson_0_49, ["materials.concrete.poisson_ratio=0.49"], None);
+extreme_test!(steel_100x_stiffer, ["materials.steel.youngs_modulus=2.05e12"], None);
+extreme_test!(three_particles_through_depth, ["numerics.dx=0.0333333333333"], None);
+extreme_test!(cfl_0_05, ["numerics.cfl=0.05"], Some(0.001));
+extreme_test!(cfl_0_9, ["numerics.cfl=0.9"], None);
+extreme_test!(
+    every_damage_switch_and_erosion,
+    ["model.cap=true", "model.compression_damage=true", "model.tension_damage=\"orthotropic\"", "model.erosion=true", "model.average_velocity=true"],
+    None
+);
