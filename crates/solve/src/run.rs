@@ -336,6 +336,11 @@ impl Solver {
         })
     }
 
+    /// Ordered neighbour pairs of the last neighbour search.
+    pub fn neighbour_pairs(&self) -> u64 {
+        self.nb.pair_count()
+    }
+
     pub fn checkpoint(&self) -> Checkpoint {
         Checkpoint {
             scene: self.scene.clone(),

@@ -255,7 +255,7 @@ fn sigterm_writes_a_checkpoint_that_restarts() {
     let dir = tempfile::tempdir().unwrap();
     let set = write_set(dir.path());
     let run = dir.path().join("run");
-    let mut child = Command::new(solver_bin())
+    let child = Command::new(solver_bin())
         .args([s(&set), "-o", s(&run), "--end-time", "10", "--quiet"])
         .stderr(std::process::Stdio::piped())
         .spawn()
