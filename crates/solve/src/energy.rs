@@ -1,7 +1,8 @@
 //! The energy balance of METHOD.md section 3.
 //!
 //! `kinetic + internal + dissipated + contact = input`, where internal is the stress work minus
-//! what the materials dissipate, dissipated is that material dissipation (plastic and damage) plus
+//! what the materials dissipate (minus the work of the artificial stress, which stores energy
+//! like a stress when it is on), dissipated is that material dissipation (plastic and damage) plus
 //! the work of the artificial viscosity, contact is the penalty energy stored in the contacts,
 //! and input is the initial kinetic and contact energy plus the work of gravity and of clamps
 //! that move. The accumulators are integrated step by step and travel in checkpoints.
@@ -21,6 +22,8 @@ pub struct Energy {
     pub material_dissipation: f64,
     /// Work of the artificial viscosity.
     pub viscous: f64,
+    /// Work done by the artificial-stress forces on the particles.
+    pub artificial_stress_work: f64,
     /// Current kinetic energy (particles and impactor).
     pub kinetic: f64,
     /// Current penalty energy of all contacts.
@@ -29,7 +32,7 @@ pub struct Energy {
 
 impl Energy {
     pub fn internal(&self) -> f64 {
-        self.stress_work - self.material_dissipation
+        self.stress_work - self.material_dissipation - self.artificial_stress_work
     }
     pub fn dissipated(&self) -> f64 {
         self.material_dissipation + self.viscous

@@ -29,18 +29,22 @@ pub fn w(r: f64, h: f64) -> f64 {
 }
 
 /// `(1/r) dW/dr`, so that `grad_a W_ab = f * x_ab` with `x_ab = x_a - x_b`. Finite at `r = 0`
-/// only in the limit; callers never pass a particle paired with itself.
+/// only in the limit; callers never pass a particle paired with itself. Two divisions: this is
+/// the innermost function of both neighbour passes.
 #[inline]
 pub fn grad_factor(r: f64, h: f64) -> f64 {
-    let q = r / h;
-    let a = norm(h) / h;
+    let inv_h = 1.0 / h;
+    let q = r * inv_h;
+    if q >= 2.0 {
+        return 0.0;
+    }
+    let ih2 = inv_h * inv_h;
+    let a = 3.0 / (2.0 * PI) * ih2 * ih2;
     let dwdq = if q < 1.0 {
         -2.0 * q + 1.5 * q * q
-    } else if q < 2.0 {
+    } else {
         let t = 2.0 - q;
         -0.5 * t * t
-    } else {
-        0.0
     };
     a * dwdq / r
 }

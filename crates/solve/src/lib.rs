@@ -7,6 +7,9 @@
 //! ghosts), [`integrator`] (leapfrog and time step), [`energy`] (the balance), [`erosion`],
 //! [`io`] (what a run writes) and [`run`] (the driver).
 
+// Loops over the three components index several arrays at once; ranges read clearest there.
+#![allow(clippy::needless_range_loop)]
+
 pub mod boundaries;
 pub mod contact;
 pub mod energy;

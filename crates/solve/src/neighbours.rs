@@ -21,6 +21,8 @@ pub struct Neighbours {
     cell_items: Vec<u32>,
     /// Fill position per cell during the counting sort.
     cell_cursor: Vec<u32>,
+    /// `(x, y, z, h)` of `cell_items[k]` at `k`: the candidate scan reads memory in order.
+    cell_xyzh: Vec<[f64; 4]>,
 }
 
 /// A uniform grid over a bounding box.
@@ -113,6 +115,11 @@ impl Neighbours {
             self.cell_items[*slot as usize] = i as u32;
             *slot += 1;
         }
+        self.cell_xyzh.clear();
+        self.cell_xyzh.extend(self.cell_items.iter().map(|&j| {
+            let (p, hj) = (pos[j as usize], h[j as usize]);
+            [p[0], p[1], p[2], hj]
+        }));
         if self.stride == 0 {
             self.stride = 64;
         }
@@ -121,7 +128,8 @@ impl Neighbours {
             self.count.resize(n_real, 0);
             self.list.resize(n_real * self.stride, 0);
             let stride = self.stride;
-            let (cell_start, cell_items) = (&self.cell_start, &self.cell_items);
+            let (cell_start, cell_items, xyzh) =
+                (&self.cell_start, &self.cell_items, &self.cell_xyzh);
             self.list
                 .par_chunks_mut(stride)
                 .zip(self.count.par_iter_mut())
@@ -132,39 +140,24 @@ impl Neighbours {
                     let hi = h[i];
                     let c = grid.coords(&pi);
                     let mut k = 0usize;
-                    for dz in -1i64..=1 {
-                        let z = c[2] as i64 + dz;
-                        if z < 0 || z >= grid.dims[2] as i64 {
-                            continue;
-                        }
-                        for dy in -1i64..=1 {
-                            let y = c[1] as i64 + dy;
-                            if y < 0 || y >= grid.dims[1] as i64 {
-                                continue;
-                            }
-                            for dx in -1i64..=1 {
-                                let x = c[0] as i64 + dx;
-                                if x < 0 || x >= grid.dims[0] as i64 {
-                                    continue;
-                                }
-                                let cell = grid.linear([x as usize, y as usize, z as usize]);
-                                let (a, b) =
-                                    (cell_start[cell] as usize, cell_start[cell + 1] as usize);
-                                for &j in &cell_items[a..b] {
-                                    let j = j as usize;
-                                    if j == i {
-                                        continue;
+                    // For each (z, y) row the three x-neighbour cells are contiguous in
+                    // `cell_items`, so one range covers them in the same order.
+                    let x0 = c[0].saturating_sub(1);
+                    let x1 = (c[0] + 1).min(grid.dims[0] - 1);
+                    for z in c[2].saturating_sub(1)..=(c[2] + 1).min(grid.dims[2] - 1) {
+                        for y in c[1].saturating_sub(1)..=(c[1] + 1).min(grid.dims[1] - 1) {
+                            let a = cell_start[grid.linear([x0, y, z])] as usize;
+                            let b = cell_start[grid.linear([x1, y, z]) + 1] as usize;
+                            for (&j, q) in cell_items[a..b].iter().zip(&xyzh[a..b]) {
+                                let j = j as usize;
+                                let d = [pi[0] - q[0], pi[1] - q[1], pi[2] - q[2]];
+                                let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                                let s = hi + q[3];
+                                if r2 < s * s && j != i {
+                                    if k < stride {
+                                        slots[k] = j as u32;
                                     }
-                                    let pj = pos[j];
-                                    let d = [pi[0] - pj[0], pi[1] - pj[1], pi[2] - pj[2]];
-                                    let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-                                    let s = hi + h[j];
-                                    if r2 < s * s {
-                                        if k < stride {
-                                            slots[k] = j as u32;
-                                        }
-                                        k += 1;
-                                    }
+                                    k += 1;
                                 }
                             }
                         }

@@ -103,14 +103,15 @@ pub struct ForceModel {
     pub artificial_stress: Option<(f64, f64)>,
 }
 
-/// Pass 2: SPH acceleration of each real particle and its share `sum_b m_a m_b Pi v_ab.grad / 2`
-/// of the viscous dissipation rate.
+/// Pass 2: SPH acceleration of each real particle, and its powers `[viscous, artificial]`: its
+/// share `sum_b m_a m_b Pi v_ab.grad / 2` of the viscous dissipation rate, and the power
+/// `m_a v_a . a_R` of the artificial-stress force on it (zero when that is off).
 pub fn accelerations(
     nb: &Neighbours,
     e: &Ext,
     m: ForceModel,
     acc: &mut [[f64; 3]],
-    visc: &mut [f64],
+    visc: &mut [[f64; 2]],
 ) {
     match m.artificial_stress {
         Some((w_dx, n)) => acc_impl::<true>(nb, e, m, w_dx, n, acc, visc),
@@ -125,7 +126,7 @@ fn acc_impl<const AS: bool>(
     w_dx: f64,
     n_exp: f64,
     acc: &mut [[f64; 3]],
-    visc: &mut [f64],
+    visc: &mut [[f64; 2]],
 ) {
     acc.par_iter_mut()
         .zip(visc.par_iter_mut())
@@ -135,6 +136,7 @@ fn acc_impl<const AS: bool>(
             let (pi, vi, hi, si, ci, rhoi) =
                 (e.pos[i], e.vel[i], e.h[i], e.sr2[i], e.c[i], e.rho[i]);
             let mut a = [0.0; 3];
+            let mut a_r = [0.0; 3];
             let mut power = 0.0;
             for &j in nb.of(i) {
                 let j = j as usize;
@@ -161,8 +163,14 @@ fn acc_impl<const AS: bool>(
                 if AS {
                     let fac = artificial_stress::pair_factor(w, w_dx, n_exp);
                     let (ri, rj) = (&e.rs[i], &e.rs[j]);
+                    let mut r = [0.0; 6];
                     for k in 0..6 {
-                        s[k] += fac * (ri[k] + rj[k]);
+                        r[k] = fac * (ri[k] + rj[k]);
+                        s[k] += r[k];
+                    }
+                    let dr = momentum::acceleration(e.mass[j], &r, 0.0, &grad);
+                    for k in 0..3 {
+                        a_r[k] += dr[k];
                     }
                 }
                 let vx = dot(&v, &x);
@@ -185,6 +193,7 @@ fn acc_impl<const AS: bool>(
                 }
             }
             *a_out = a;
-            *p_out = 0.5 * e.mass[i] * power;
+            let p_r = if AS { e.mass[i] * dot(&vi, &a_r) } else { 0.0 };
+            *p_out = [0.5 * e.mass[i] * power, p_r];
         });
 }

@@ -171,7 +171,7 @@ struct Workspace {
     rs: Vec<Sym6>,
     drho: Vec<f64>,
     lgrad: Vec<[f64; 9]>,
-    visc: Vec<f64>,
+    visc: Vec<[f64; 2]>,
     work: Vec<f64>,
     diss: Vec<f64>,
     contact: Vec<ParticleContact>,
@@ -184,6 +184,8 @@ struct Totals {
     support_force: f64,
     contact_energy: f64,
     viscous_power: f64,
+    /// Power of the artificial-stress forces.
+    artificial_power: f64,
     stress_work: f64,
     dissipation: f64,
 }
@@ -516,7 +518,7 @@ impl Solver {
         }
 
         // Pass 2: forces.
-        ws.visc.resize(n, 0.0);
+        ws.visc.resize(n, [0.0; 2]);
         {
             let e = Ext {
                 pos: &ws.pos,
@@ -577,7 +579,8 @@ impl Solver {
             t.impact_force -= c.from_impactor[2];
             t.support_force += c.from_supports[2];
             t.contact_energy += c.energy;
-            t.viscous_power += ws.visc[i];
+            t.viscous_power += ws.visc[i][0];
+            t.artificial_power += ws.visc[i][1];
             t.stress_work += ws.work[i];
             t.dissipation += ws.diss[i];
         }
@@ -638,6 +641,7 @@ impl Solver {
         self.energy.stress_work += self.last.stress_work;
         self.energy.material_dissipation += self.last.dissipation;
         self.energy.viscous += dt * self.last.viscous_power;
+        self.energy.artificial_stress_work += dt * self.last.artificial_power;
 
         let st = &mut self.state;
         let clamps = &self.scene.clamps;

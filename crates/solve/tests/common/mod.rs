@@ -27,14 +27,17 @@ pub fn lattice(min: [f64; 3], max: [f64; 3], dx: f64) -> Vec<[f64; 3]> {
     out
 }
 
+type VelocityField = Box<dyn Fn(&[f64; 3]) -> [f64; 3]>;
+type ClampOf = Box<dyn Fn(&[f64; 3]) -> u16>;
+
 /// One group of particles of a particle set.
 pub struct Part {
     pub pos: Vec<[f64; 3]>,
     pub material: &'static str,
     pub tag: Tag,
-    pub vel: Box<dyn Fn(&[f64; 3]) -> [f64; 3]>,
+    pub vel: VelocityField,
     /// Index into `scene.clamps` for particles inside the clamp's box, else none.
-    pub clamp_of: Box<dyn Fn(&[f64; 3]) -> u16>,
+    pub clamp_of: ClampOf,
 }
 
 impl Part {
