@@ -65,7 +65,9 @@ fn mode_velocity(x: f64, vf: f64) -> f64 {
 /// `half` is set, 2x the return of the tip displacement to zero (half a period).
 fn period(dx: f64, artificial: bool, half: bool) -> (f64, Option<f64>) {
     let sc = scene(&scene_text(dx, artificial));
-    let pts = lattice([-0.05, 0.0, -0.5 * H], [L, 3.0 * dx, 0.5 * H], dx);
+    // Whole lattice cells from the clamp to the tip, so that the free length is exactly L.
+    let clamp = (0.05 / dx - 1e-9).ceil() * dx;
+    let pts = lattice([-clamp, 0.0, -0.5 * H], [L, 3.0 * dx, 0.5 * H], dx);
     let set = particle_set(
         sc.clone(),
         vec![Part::new(pts, "plate").velocity(|p| [0.0, 0.0, mode_velocity(p[0], 0.01)])],
@@ -114,16 +116,15 @@ fn period_at_h_over_dx_5() {
 }
 
 #[test]
-#[ignore = "resolution study for docs/verification.md (H/dx = 10 misses the 5% target)"]
+#[ignore = "resolution study for docs/verification.md (H/dx = 10 misses the 5% target); ~10 min"]
 fn period_convergence() {
-    for n in [5.0, 10.0, 20.0] {
+    // H/dx = 20 would take about half an hour on the 2-core CI machine; not run.
+    for n in [5.0, 7.0, 10.0] {
         for artificial in [false, true] {
-            let (tq, th) = period(H / n, artificial, true);
-            let th = th.unwrap();
+            let (tq, _) = period(H / n, artificial, false);
             eprintln!(
-                "B1 H/dx = {n}, artificial stress {artificial}: T from quarter {tq:.4} s ({:.4}), from half {th:.4} s ({:.4})",
-                tq / T_THEORY,
-                th / T_THEORY
+                "B1 H/dx = {n}, artificial stress {artificial}: T = {tq:.4} s ({:.4} of theory)",
+                tq / T_THEORY
             );
         }
     }
