@@ -22,6 +22,8 @@ pub struct Mirrors {
     pub source: Vec<u32>,
     /// Axes reflected for ghost g (bit 0 x, 1 y, 2 z).
     pub axes: Vec<u8>,
+    /// Planes ghost g is reflected in (bit p for plane p).
+    sets: Vec<u32>,
 }
 
 /// Negates the shear components of `t` that carry the normal index of each axis in `axes`.
@@ -83,6 +85,7 @@ impl Mirrors {
             subsets,
             source: Vec::new(),
             axes: Vec::new(),
+            sets: Vec::new(),
         })
     }
 
@@ -105,6 +108,7 @@ impl Mirrors {
     pub fn build(&mut self, pos: &mut Vec<[f64; 3]>, reach: f64) {
         self.source.clear();
         self.axes.clear();
+        self.sets.clear();
         if self.planes.is_empty() {
             return;
         }
@@ -131,10 +135,31 @@ impl Mirrors {
                 if ok {
                     self.source.push(i as u32);
                     self.axes.push(axes);
+                    self.sets.push(set);
                     pos.push(q);
                 }
             }
         }
+    }
+
+    /// Moves the ghosts (`pos[n..]`) with their sources (`pos[..n]`). False when a source is no
+    /// longer strictly inside the kept side of a plane it is mirrored in: the ghost set must
+    /// then be built again.
+    pub fn refresh_positions(&self, pos: &mut [[f64; 3]], n: usize) -> bool {
+        let mut ok = true;
+        for (g, (&s, &set)) in self.source.iter().zip(&self.sets).enumerate() {
+            let p = pos[s as usize];
+            let mut q = p;
+            for (k, plane) in self.planes.iter().enumerate() {
+                if set & (1 << k) != 0 {
+                    ok &= Self::depth(plane, &p) > 0.0;
+                    let a = plane.axis.index();
+                    q[a] = 2.0 * plane.at - p[a];
+                }
+            }
+            pos[n + g] = q;
+        }
+        ok
     }
 
     /// Appends the ghosts' copies of a scalar per-particle array.

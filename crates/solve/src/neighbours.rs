@@ -1,10 +1,13 @@
-//! Neighbour search: a cell list with cells at least one support radius wide, and per-particle
-//! neighbour lists rebuilt every step into preallocated buffers.
+//! Neighbour search: a cell list with cells at least one support radius (plus skin) wide, and
+//! per-particle candidate lists in preallocated buffers, reused through a Verlet skin.
 //!
-//! Every particle scans the 27 cells around its own in a fixed order (z, then y, then x, each
-//! -1, 0, +1), and each cell lists its particles in increasing index order, so neighbour lists,
-//! hence all sums over them, are the same for any thread count. Lists have a fixed stride; when a
-//! particle has more neighbours than the stride, the stride grows and the search runs again.
+//! Every particle scans the 27 cells around its own in a fixed order and keeps the particles
+//! within its pair support plus `skin`; its list is then sorted by index. Until some particle has
+//! moved by more than `skin / 2` since the build, every pair inside the support is still in the
+//! lists, and the passes skip the candidates outside it. Because lists are in index order and
+//! filtered exactly, the sums are the same whichever step the lists were built at (a restart
+//! rebuilds them at once) and for any thread count. Lists have a fixed stride; when a particle has
+//! more candidates than the stride, the stride grows and the search runs again.
 
 use crate::kernel::SUPPORT;
 use rayon::prelude::*;
@@ -23,6 +26,9 @@ pub struct Neighbours {
     cell_cursor: Vec<u32>,
     /// `(x, y, z, h)` of `cell_items[k]` at `k`: the candidate scan reads memory in order.
     cell_xyzh: Vec<[f64; 4]>,
+    /// Positions of the real particles at the last build, and the skin of that build.
+    ref_pos: Vec<[f64; 3]>,
+    skin: f64,
 }
 
 /// A uniform grid over a bounding box.
@@ -87,12 +93,31 @@ pub fn cell_order(pos: &[[f64; 3]], cell: f64) -> Vec<usize> {
 }
 
 impl Neighbours {
+    /// Whether a real particle has moved by more than half the skin since the last build, so
+    /// that the lists may miss a pair (always true before the first build).
+    pub fn stale(&self, pos: &[[f64; 3]]) -> bool {
+        if self.ref_pos.len() != pos.len() {
+            return true;
+        }
+        let lim = 0.25 * self.skin * self.skin;
+        pos.par_iter()
+            .zip(self.ref_pos.par_iter())
+            .with_min_len(4096)
+            .any(|(p, q)| {
+                let d = [p[0] - q[0], p[1] - q[1], p[2] - q[2]];
+                d[0] * d[0] + d[1] * d[1] + d[2] * d[2] > lim
+            })
+    }
+
     /// Rebuilds the lists of the first `n_real` particles of `pos` (the rest are ghosts: they are
-    /// found as neighbours but get no list). `i` and `j` are neighbours when `|x_ij| < h_i + h_j`,
-    /// the support `2 h_ab` of the pair smoothing length.
-    pub fn build(&mut self, pos: &[[f64; 3]], h: &[f64], n_real: usize) {
+    /// found as neighbours but get no list). The candidates of i are the j with
+    /// `|x_ij| < h_i + h_j + skin`, where `h_i + h_j` is the support `2 h_ab` of the pair.
+    pub fn build(&mut self, pos: &[[f64; 3]], h: &[f64], n_real: usize, skin: f64) {
         let h_max = h.iter().fold(0.0f64, |a, &b| a.max(b));
-        let grid = Grid::cover(pos, SUPPORT * h_max);
+        let grid = Grid::cover(pos, SUPPORT * h_max + skin);
+        self.skin = skin;
+        self.ref_pos.clear();
+        self.ref_pos.extend_from_slice(&pos[..n_real]);
         self.cell_of.clear();
         self.cell_of
             .extend(pos.iter().map(|p| grid.linear(grid.coords(p)) as u32));
@@ -152,7 +177,7 @@ impl Neighbours {
                                 let j = j as usize;
                                 let d = [pi[0] - q[0], pi[1] - q[1], pi[2] - q[2]];
                                 let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-                                let s = hi + q[3];
+                                let s = hi + q[3] + skin;
                                 if r2 < s * s && j != i {
                                     if k < stride {
                                         slots[k] = j as u32;
@@ -161,6 +186,9 @@ impl Neighbours {
                                 }
                             }
                         }
+                    }
+                    if k <= stride {
+                        slots[..k].sort_unstable();
                     }
                     *count = k as u32;
                 });
@@ -172,13 +200,13 @@ impl Neighbours {
         }
     }
 
-    /// Neighbours of particle `i`, ascending within each cell, cells in the fixed scan order.
+    /// Candidates of particle `i` in increasing index order (a superset of its neighbours).
     #[inline]
     pub fn of(&self, i: usize) -> &[u32] {
         &self.list[i * self.stride..i * self.stride + self.count[i] as usize]
     }
 
-    /// Number of (ordered) pairs in the lists.
+    /// Number of (ordered) candidate pairs in the lists.
     pub fn pair_count(&self) -> u64 {
         self.count.iter().map(|&c| c as u64).sum()
     }
@@ -213,10 +241,9 @@ mod tests {
             }
         }
         let mut nb = Neighbours::default();
-        nb.build(&pos, &h, pos.len() - 10);
+        nb.build(&pos, &h, pos.len() - 10, 0.0);
         for i in 0..pos.len() - 10 {
-            let mut got: Vec<u32> = nb.of(i).to_vec();
-            got.sort();
+            let got: Vec<u32> = nb.of(i).to_vec();
             let want: Vec<u32> = (0..pos.len())
                 .filter(|&j| j != i)
                 .filter(|&j| {

@@ -3,7 +3,8 @@
 //! the result does not depend on the thread count.
 //!
 //! Pass 1 (rates) gives the density rate, the velocity gradient and the average-velocity
-//! correction; pass 2 (accelerations) the stress, viscosity and artificial-stress forces. The
+//! correction; pass 2 (accelerations) the stress, viscosity and artificial-stress forces. Both
+//! skip the candidates of the Verlet lists that lie outside the pair support `h_a + h_b`. The
 //! switches are const generics, so a term that is off costs nothing in the loop.
 
 use crate::equations::{
@@ -36,6 +37,8 @@ pub struct Rates<'a> {
     pub drho: &'a mut [f64],
     pub lgrad: &'a mut [[f64; 9]],
     pub xsph: &'a mut [[f64; 3]],
+    /// Neighbours inside the support.
+    pub count: &'a mut [u32],
 }
 
 const MIN_LEN: usize = 64;
@@ -53,19 +56,27 @@ fn rates_impl<const XSPH: bool>(nb: &Neighbours, e: &Ext, out: Rates, psi: f64, 
         .par_iter_mut()
         .zip(out.lgrad.par_iter_mut())
         .zip(out.xsph.par_iter_mut())
+        .zip(out.count.par_iter_mut())
         .enumerate()
         .with_min_len(MIN_LEN)
-        .for_each(|(i, ((drho, l), xs))| {
+        .for_each(|(i, (((drho, l), xs), count))| {
             let (pi, vi, hi) = (e.pos[i], e.vel[i], e.h[i]);
             let smooth = XSPH && tags[i].is_rebar();
             let mut d = 0.0;
             let mut lg = [0.0; 9];
             let mut s = [0.0; 3];
+            let mut k = 0u32;
             for &j in nb.of(i) {
                 let j = j as usize;
                 let x = sub(&pi, &e.pos[j]);
-                let r = dot(&x, &x).sqrt();
-                let h_ab = 0.5 * (hi + e.h[j]);
+                let r2 = dot(&x, &x);
+                let support = hi + e.h[j];
+                if r2 >= support * support {
+                    continue;
+                }
+                k += 1;
+                let r = r2.sqrt();
+                let h_ab = 0.5 * support;
                 let (w, f) = if smooth {
                     kernel::w_and_grad_factor(r, h_ab)
                 } else {
@@ -85,6 +96,7 @@ fn rates_impl<const XSPH: bool>(nb: &Neighbours, e: &Ext, out: Rates, psi: f64, 
                 }
             }
             *drho = d;
+            *count = k;
             *l = lg;
             *xs = if smooth {
                 [psi * s[0], psi * s[1], psi * s[2]]
@@ -142,8 +154,12 @@ fn acc_impl<const AS: bool>(
                 let j = j as usize;
                 let x = sub(&pi, &e.pos[j]);
                 let r2 = dot(&x, &x);
+                let support = hi + e.h[j];
+                if r2 >= support * support {
+                    continue;
+                }
                 let r = r2.sqrt();
-                let h_ab = 0.5 * (hi + e.h[j]);
+                let h_ab = 0.5 * support;
                 let (w, f) = if AS {
                     kernel::w_and_grad_factor(r, h_ab)
                 } else {

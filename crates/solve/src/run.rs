@@ -155,6 +155,8 @@ struct Derived {
     dt_contact: f64,
     /// `W(dx, h0)` for the artificial stress.
     w_dx: f64,
+    /// Verlet skin of the neighbour lists.
+    skin: f64,
     names: Vec<String>,
 }
 
@@ -171,6 +173,8 @@ struct Workspace {
     rs: Vec<Sym6>,
     drho: Vec<f64>,
     lgrad: Vec<[f64; 9]>,
+    /// Neighbours inside the support, per particle (pass 1).
+    count: Vec<u32>,
     visc: Vec<[f64; 2]>,
     work: Vec<f64>,
     diss: Vec<f64>,
@@ -319,6 +323,7 @@ impl Solver {
             dt_contact,
             w_dx: kernel::w(dx, h0),
             names,
+            skin: 0.3 * dx,
         };
         Ok(Solver {
             scene,
@@ -338,9 +343,9 @@ impl Solver {
         })
     }
 
-    /// Ordered neighbour pairs of the last neighbour search.
+    /// Ordered neighbour pairs (inside the support) of the last force evaluation.
     pub fn neighbour_pairs(&self) -> u64 {
-        self.nb.pair_count()
+        self.ws.count.iter().map(|&c| c as u64).sum()
     }
 
     pub fn checkpoint(&self) -> Checkpoint {
@@ -379,11 +384,24 @@ impl Solver {
         let st = &mut self.state;
         let ws = &mut self.ws;
         let model = &self.scene.model;
-        let h_max = st.h.iter().fold(0.0f64, |a, &b| a.max(b));
-        // Real particles followed by their mirror ghosts.
-        ws.pos.clear();
-        ws.pos.extend_from_slice(&st.pos);
-        self.mirrors.build(&mut ws.pos, kernel::SUPPORT * h_max);
+        // Real particles followed by their mirror ghosts. The ghost set and the neighbour lists
+        // are rebuilt together when the Verlet skin is used up (or a source left its plane's kept
+        // side); otherwise the ghosts follow their sources.
+        let skin = self.d.skin;
+        ws.pos.resize(n, [0.0; 3]);
+        ws.pos.truncate(n);
+        ws.pos.copy_from_slice(&st.pos);
+        let mut rebuild = self.nb.stale(&st.pos);
+        if !rebuild {
+            ws.pos.resize(n + self.mirrors.source.len(), [0.0; 3]);
+            rebuild = !self.mirrors.refresh_positions(&mut ws.pos, n);
+        }
+        if rebuild {
+            ws.pos.truncate(n);
+            let h_max = st.h.iter().fold(0.0f64, |a, &b| a.max(b));
+            self.mirrors
+                .build(&mut ws.pos, kernel::SUPPORT * h_max + skin);
+        }
         let n_ext = ws.pos.len();
         fill(&mut ws.vel, &st.vel);
         self.mirrors.extend_vec(&mut ws.vel);
@@ -398,8 +416,9 @@ impl Solver {
         ws.c.clear();
         ws.c.extend(st.mat.iter().map(|&m| self.d.sound[m as usize]));
         self.mirrors.extend_scalar(&mut ws.c);
-        self.nb.build(&ws.pos, &ws.h, n);
-        self.pairs += self.nb.pair_count();
+        if rebuild {
+            self.nb.build(&ws.pos, &ws.h, n, skin);
+        }
 
         // Pass 1: rates.
         ws.drho.resize(n, 0.0);
@@ -420,10 +439,12 @@ impl Solver {
                 sr2: &[],
                 rs: &[],
             };
+            ws.count.resize(n, 0);
             let out = Rates {
                 drho: &mut ws.drho,
                 lgrad: &mut ws.lgrad,
                 xsph: &mut st.xsph,
+                count: &mut ws.count,
             };
             passes::rates(
                 &self.nb,
@@ -432,6 +453,8 @@ impl Solver {
                 model.average_velocity.then_some((model.psi, &st.tag[..])),
             );
         }
+
+        self.pairs += ws.count.iter().map(|&c| c as u64).sum::<u64>();
 
         // Material update, erosion and the per-particle factors of pass 2.
         ws.work.resize(n, 0.0);

@@ -45,6 +45,7 @@ fn check(eta: f64) -> (f64, f64) {
 fn partition_of_unity_and_linear_gradient() {
     for eta in [1.2, 1.25, 1.3, 1.35, 1.4, 1.5] {
         let (unity, grad) = check(eta);
+        eprintln!("eta {eta}: |sum W V - 1| = {unity:.2e}, linear-gradient error {grad:.2e}");
         assert!(unity < 3e-3, "eta {eta}: |sum W V - 1| = {unity:e}");
         assert!(
             grad < 2e-2,
@@ -52,6 +53,7 @@ fn partition_of_unity_and_linear_gradient() {
         );
     }
     let (unity, grad) = check(2.0);
+    eprintln!("eta 2: |sum W V - 1| = {unity:.2e}, linear-gradient error {grad:.2e}");
     assert!(
         unity < 1e-3 && grad < 1e-3,
         "eta 2: unity {unity:e}, gradient {grad:e}"

@@ -99,7 +99,7 @@ fn run(dx: f64, artificial: bool, end: f64) -> Outcome {
         .fold(0.0, f64::max)
         / 0.04;
     let mut nb = Neighbours::default();
-    nb.build(&s.state.pos, &vec![0.75 * dx; n], n);
+    nb.build(&s.state.pos, &vec![0.75 * dx; n], n, 0.0);
     let isolated = (0..n).filter(|&i| nb.of(i).is_empty()).count();
     Outcome {
         momentum: worst,
