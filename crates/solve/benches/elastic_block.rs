@@ -1,6 +1,8 @@
 //! Throughput of the elastic core: an elastic block of about 100 000 particles at eta = 1.3,
 //! stepped at 1 and 2 threads. Prints particle-steps per second, pair interactions per second
-//! (ordered neighbour pairs, each visited by both neighbour passes) and the neighbour count.
+//! (ordered neighbour pairs, each visited by both neighbour passes) and the neighbour count, first
+//! with the Verlet lists reused (the steady state: this slow flow never uses up the skin, and an
+//! impact run rebuilds every few hundred steps), then with a fresh search every step.
 //!
 //! `cargo bench -p rcsph-solve` (env `RCSPH_BENCH_N` = particles per edge, `RCSPH_BENCH_STEPS`).
 
@@ -53,32 +55,45 @@ fn main() {
         "{:>7} {:>14} {:>16} {:>20} {:>11} {:>8}",
         "threads", "s/step", "particle-steps/s", "pair interactions/s", "neighbours", "scaling"
     );
-    let mut base = None;
-    for threads in [1usize, 2] {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
-        let (per_step, nbrs) = pool.install(|| {
-            let mut s = Solver::new(&set, sc.clone()).unwrap();
-            s.step();
-            s.step();
-            let t0 = Instant::now();
-            for _ in 0..steps {
-                s.step();
-            }
-            (
-                t0.elapsed().as_secs_f64() / steps as f64,
-                s.neighbour_pairs() as f64 / n as f64,
-            )
-        });
-        let ps = n as f64 / per_step;
-        // Both passes visit every ordered pair once.
-        let pairs = 2.0 * nbrs * n as f64 / per_step;
-        let scaling = base.map_or(1.0, |b: f64| b / per_step);
-        base.get_or_insert(per_step);
+    for fresh in [false, true] {
         println!(
+            "{}",
+            if fresh {
+                "fresh neighbour search every step:"
+            } else {
+                "lists reused through the skin:"
+            }
+        );
+        let mut base = None;
+        for threads in [1usize, 2] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let (per_step, nbrs) = pool.install(|| {
+                let mut s = Solver::new(&set, sc.clone()).unwrap();
+                s.step();
+                s.step();
+                let t0 = Instant::now();
+                for _ in 0..steps {
+                    if fresh {
+                        s.invalidate_neighbours();
+                    }
+                    s.step();
+                }
+                (
+                    t0.elapsed().as_secs_f64() / steps as f64,
+                    s.neighbour_pairs() as f64 / n as f64,
+                )
+            });
+            let ps = n as f64 / per_step;
+            // Both passes visit every ordered pair once.
+            let pairs = 2.0 * nbrs * n as f64 / per_step;
+            let scaling = base.map_or(1.0, |b: f64| b / per_step);
+            base.get_or_insert(per_step);
+            println!(
             "{threads:>7} {per_step:>14.4} {ps:>16.3e} {pairs:>20.3e} {nbrs:>11.1} {scaling:>8.2}"
         );
+        }
     }
 }

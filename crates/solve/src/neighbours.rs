@@ -93,6 +93,11 @@ pub fn cell_order(pos: &[[f64; 3]], cell: f64) -> Vec<usize> {
 }
 
 impl Neighbours {
+    /// Forgets the last build, so that the next step searches afresh.
+    pub fn invalidate(&mut self) {
+        self.ref_pos.clear();
+    }
+
     /// Whether a real particle has moved by more than half the skin since the last build, so
     /// that the lists may miss a pair (always true before the first build).
     pub fn stale(&self, pos: &[[f64; 3]]) -> bool {

@@ -24,6 +24,8 @@ pub struct Ext<'a> {
     pub rho: &'a [f64],
     pub h: &'a [f64],
     pub mass: &'a [f64],
+    /// `m / rho` (pass 1 only; empty in pass 2).
+    pub vol: &'a [f64],
     /// Sound speed.
     pub c: &'a [f64],
     /// `sigma / rho^2`.
@@ -85,7 +87,7 @@ fn rates_impl<const XSPH: bool>(nb: &Neighbours, e: &Ext, out: Rates, psi: f64, 
                 let grad = [f * x[0], f * x[1], f * x[2]];
                 let v = sub(&vi, &e.vel[j]);
                 let mj = e.mass[j];
-                let vol = mj / e.rho[j];
+                let vol = e.vol[j];
                 d += continuity::density_rate(mj, &v, &grad);
                 velocity_gradient::accumulate(&mut lg, vol, &v, &grad);
                 if smooth {

@@ -168,6 +168,8 @@ struct Workspace {
     rho: Vec<f64>,
     h: Vec<f64>,
     mass: Vec<f64>,
+    /// `m / rho` at the start of the step (pass 1).
+    vol: Vec<f64>,
     c: Vec<f64>,
     sr2: Vec<Sym6>,
     rs: Vec<Sym6>,
@@ -343,6 +345,11 @@ impl Solver {
         })
     }
 
+    /// Makes the next step search neighbours afresh (benchmarks time the search this way).
+    pub fn invalidate_neighbours(&mut self) {
+        self.nb.invalidate();
+    }
+
     /// Ordered neighbour pairs (inside the support) of the last force evaluation.
     pub fn neighbour_pairs(&self) -> u64 {
         self.ws.count.iter().map(|&c| c as u64).sum()
@@ -416,6 +423,9 @@ impl Solver {
         ws.c.clear();
         ws.c.extend(st.mat.iter().map(|&m| self.d.sound[m as usize]));
         self.mirrors.extend_scalar(&mut ws.c);
+        ws.vol.clear();
+        ws.vol
+            .extend(ws.mass.iter().zip(&ws.rho).map(|(m, r)| m / r));
         if rebuild {
             self.nb.build(&ws.pos, &ws.h, n, skin);
         }
@@ -435,6 +445,7 @@ impl Solver {
                 rho: &ws.rho,
                 h: &ws.h,
                 mass: &ws.mass,
+                vol: &ws.vol,
                 c: &ws.c,
                 sr2: &[],
                 rs: &[],
@@ -549,6 +560,7 @@ impl Solver {
                 rho: &ws.rho,
                 h: &ws.h,
                 mass: &ws.mass,
+                vol: &[],
                 c: &ws.c,
                 sr2: &ws.sr2,
                 rs: &ws.rs,
