@@ -395,9 +395,7 @@ impl Solver {
         // are rebuilt together when the Verlet skin is used up (or a source left its plane's kept
         // side); otherwise the ghosts follow their sources.
         let skin = self.d.skin;
-        ws.pos.resize(n, [0.0; 3]);
-        ws.pos.truncate(n);
-        ws.pos.copy_from_slice(&st.pos);
+        fill(&mut ws.pos, &st.pos);
         let mut rebuild = self.nb.stale(&st.pos);
         if !rebuild {
             ws.pos.resize(n + self.mirrors.source.len(), [0.0; 3]);
