@@ -63,14 +63,14 @@ fn mode_velocity(x: f64, vf: f64) -> f64 {
 
 /// Period from the tip history: 4x the first zero of the tip velocity (a quarter period) and, when
 /// `half` is set, 2x the return of the tip displacement to zero (half a period).
-fn period(dx: f64, artificial: bool, half: bool) -> (f64, Option<f64>) {
+fn period(dx: f64, artificial: bool, half: bool, vf: f64) -> (f64, Option<f64>) {
     let sc = scene(&scene_text(dx, artificial));
     // Whole lattice cells from the clamp to the tip, so that the free length is exactly L.
     let clamp = (0.05 / dx - 1e-9).ceil() * dx;
     let pts = lattice([-clamp, 0.0, -0.5 * H], [L, 3.0 * dx, 0.5 * H], dx);
     let set = particle_set(
         sc.clone(),
-        vec![Part::new(pts, "plate").velocity(|p| [0.0, 0.0, mode_velocity(p[0], 0.01)])],
+        vec![Part::new(pts, "plate").velocity(move |p| [0.0, 0.0, mode_velocity(p[0], vf)])],
     );
     let mut s = Solver::new(&set, sc).unwrap();
     let tip: Vec<usize> = (0..s.state.len())
@@ -80,7 +80,7 @@ fn period(dx: f64, artificial: bool, half: bool) -> (f64, Option<f64>) {
         tip.iter().map(|&i| f(i)).sum::<f64>() / tip.len() as f64
     };
     let v0 = mean(&s, &|i| s.state.vel[i][2]);
-    assert!(v0 > 0.9 * mode_velocity(L, 0.01), "tip velocity {v0}");
+    assert!(v0 > 0.9 * mode_velocity(L, vf), "tip velocity {v0}");
     let (mut t_prev, mut v_prev, mut d_prev) = (0.0, v0, 0.0);
     let mut quarter = None;
     let mut half_t = None;
@@ -107,7 +107,7 @@ fn period(dx: f64, artificial: bool, half: bool) -> (f64, Option<f64>) {
 
 #[test]
 fn period_at_h_over_dx_5() {
-    let (t, _) = period(H / 5.0, false, false);
+    let (t, _) = period(H / 5.0, false, false, 0.01);
     eprintln!(
         "B1 H/dx = 5: T (4 x quarter period) = {t:.4} s, theory {T_THEORY} s, ratio {:.4}",
         t / T_THEORY
@@ -116,16 +116,24 @@ fn period_at_h_over_dx_5() {
 }
 
 #[test]
-#[ignore = "resolution study for docs/verification.md (H/dx = 10 misses the 5% target); ~10 min"]
+#[ignore = "resolution study for docs/verification.md (H/dx = 10 misses the 5% target); ~5 min"]
 fn period_convergence() {
     // H/dx = 20 would take about half an hour on the 2-core CI machine; not run.
     for n in [5.0, 7.0, 10.0] {
         for artificial in [false, true] {
-            let (tq, _) = period(H / n, artificial, false);
+            let (tq, _) = period(H / n, artificial, false, 0.01);
             eprintln!(
                 "B1 H/dx = {n}, artificial stress {artificial}: T = {tq:.4} s ({:.4} of theory)",
                 tq / T_THEORY
             );
         }
+    }
+    // The linear regime: a thousandth of the amplitude, where no tensile instability can grow.
+    for n in [5.0, 7.0, 10.0, 14.0] {
+        let (tq, _) = period(H / n, false, false, 1e-5);
+        eprintln!(
+            "B1 H/dx = {n}, V_f = 1e-5: T = {tq:.4} s ({:.4} of theory)",
+            tq / T_THEORY
+        );
     }
 }
