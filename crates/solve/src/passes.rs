@@ -45,6 +45,44 @@ pub struct Rates<'a> {
 
 const MIN_LEN: usize = 64;
 
+/// Geometry of a pair inside its support.
+struct Pair {
+    /// `x_a - x_b`.
+    x: [f64; 3],
+    r2: f64,
+    h_ab: f64,
+    /// `W_ab`; zero unless asked for.
+    w: f64,
+    /// `grad_a W_ab`.
+    grad: [f64; 3],
+}
+
+/// The pair of particle a (at `pa`, smoothing length `ha`) with candidate b, or None when b lies
+/// outside the support `h_a + h_b`. `with_w` also evaluates the kernel value.
+#[inline(always)]
+fn pair(e: &Ext, pa: &[f64; 3], ha: f64, b: usize, with_w: bool) -> Option<Pair> {
+    let x = sub(pa, &e.pos[b]);
+    let r2 = dot(&x, &x);
+    let support = ha + e.h[b];
+    if r2 >= support * support {
+        return None;
+    }
+    let r = r2.sqrt();
+    let h_ab = 0.5 * support;
+    let (w, f) = if with_w {
+        kernel::w_and_grad_factor(r, h_ab)
+    } else {
+        (0.0, kernel::grad_factor(r, h_ab))
+    };
+    Some(Pair {
+        x,
+        r2,
+        h_ab,
+        w,
+        grad: [f * x[0], f * x[1], f * x[2]],
+    })
+}
+
 /// Pass 1. `xsph = Some((psi, tags))` switches the average velocity on for rebar particles.
 pub fn rates(nb: &Neighbours, e: &Ext, out: Rates, xsph: Option<(f64, &[Tag])>) {
     match xsph {
@@ -70,21 +108,10 @@ fn rates_impl<const XSPH: bool>(nb: &Neighbours, e: &Ext, out: Rates, psi: f64, 
             let mut k = 0u32;
             for &j in nb.of(i) {
                 let j = j as usize;
-                let x = sub(&pi, &e.pos[j]);
-                let r2 = dot(&x, &x);
-                let support = hi + e.h[j];
-                if r2 >= support * support {
+                let Some(Pair { w, grad, .. }) = pair(e, &pi, hi, j, smooth) else {
                     continue;
-                }
-                k += 1;
-                let r = r2.sqrt();
-                let h_ab = 0.5 * support;
-                let (w, f) = if smooth {
-                    kernel::w_and_grad_factor(r, h_ab)
-                } else {
-                    (0.0, kernel::grad_factor(r, h_ab))
                 };
-                let grad = [f * x[0], f * x[1], f * x[2]];
+                k += 1;
                 let v = sub(&vi, &e.vel[j]);
                 let mj = e.mass[j];
                 let vol = e.vol[j];
@@ -154,20 +181,16 @@ fn acc_impl<const AS: bool>(
             let mut power = 0.0;
             for &j in nb.of(i) {
                 let j = j as usize;
-                let x = sub(&pi, &e.pos[j]);
-                let r2 = dot(&x, &x);
-                let support = hi + e.h[j];
-                if r2 >= support * support {
+                let Some(Pair {
+                    x,
+                    r2,
+                    h_ab,
+                    w,
+                    grad,
+                }) = pair(e, &pi, hi, j, AS)
+                else {
                     continue;
-                }
-                let r = r2.sqrt();
-                let h_ab = 0.5 * support;
-                let (w, f) = if AS {
-                    kernel::w_and_grad_factor(r, h_ab)
-                } else {
-                    (0.0, kernel::grad_factor(r, h_ab))
                 };
-                let grad = [f * x[0], f * x[1], f * x[2]];
                 let v = sub(&vi, &e.vel[j]);
                 let sj = &e.sr2[j];
                 let mut s = [

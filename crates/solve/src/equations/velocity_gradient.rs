@@ -17,14 +17,6 @@ pub fn accumulate(l: &mut [f64; 9], vol_b: f64, v_ab: &[f64; 3], grad: &[f64; 3]
 /// Strain increment `sym(L) dt` and spin increment `skew(L) dt`.
 pub fn split(l: &[f64; 9], dt: f64) -> (Sym6, Matrix3<f64>) {
     let m = Matrix3::from_row_slice(l) * dt;
-    let d = [
-        m[(0, 0)],
-        m[(1, 1)],
-        m[(2, 2)],
-        0.5 * (m[(0, 1)] + m[(1, 0)]),
-        0.5 * (m[(1, 2)] + m[(2, 1)]),
-        0.5 * (m[(2, 0)] + m[(0, 2)]),
-    ];
     let w = (m - m.transpose()) * 0.5;
-    (d, w)
+    (rcsph_exchange::tensor::from_matrix(&m), w)
 }
