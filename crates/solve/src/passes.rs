@@ -3,7 +3,8 @@
 //! the result does not depend on the thread count.
 //!
 //! Pass 1 (rates) gives the density rate, the velocity gradient and the average-velocity
-//! correction; pass 2 (accelerations) the stress, viscosity and artificial-stress forces. The
+//! correction; pass 2 (accelerations) the stress, viscosity and artificial-stress forces. Both
+//! skip the candidates of the Verlet lists that lie outside the pair support `h_a + h_b`. The
 //! switches are const generics, so a term that is off costs nothing in the loop.
 
 use crate::equations::{
@@ -23,6 +24,8 @@ pub struct Ext<'a> {
     pub rho: &'a [f64],
     pub h: &'a [f64],
     pub mass: &'a [f64],
+    /// `m / rho` (pass 1 only; empty in pass 2).
+    pub vol: &'a [f64],
     /// Sound speed.
     pub c: &'a [f64],
     /// `sigma / rho^2`.
@@ -36,9 +39,49 @@ pub struct Rates<'a> {
     pub drho: &'a mut [f64],
     pub lgrad: &'a mut [[f64; 9]],
     pub xsph: &'a mut [[f64; 3]],
+    /// Neighbours inside the support.
+    pub count: &'a mut [u32],
 }
 
 const MIN_LEN: usize = 64;
+
+/// Geometry of a pair inside its support.
+struct Pair {
+    /// `x_a - x_b`.
+    x: [f64; 3],
+    r2: f64,
+    h_ab: f64,
+    /// `W_ab`; zero unless asked for.
+    w: f64,
+    /// `grad_a W_ab`.
+    grad: [f64; 3],
+}
+
+/// The pair of particle a (at `pa`, smoothing length `ha`) with candidate b, or None when b lies
+/// outside the support `h_a + h_b`. `with_w` also evaluates the kernel value.
+#[inline(always)]
+fn pair(e: &Ext, pa: &[f64; 3], ha: f64, b: usize, with_w: bool) -> Option<Pair> {
+    let x = sub(pa, &e.pos[b]);
+    let r2 = dot(&x, &x);
+    let support = ha + e.h[b];
+    if r2 >= support * support {
+        return None;
+    }
+    let r = r2.sqrt();
+    let h_ab = 0.5 * support;
+    let (w, f) = if with_w {
+        kernel::w_and_grad_factor(r, h_ab)
+    } else {
+        (0.0, kernel::grad_factor(r, h_ab))
+    };
+    Some(Pair {
+        x,
+        r2,
+        h_ab,
+        w,
+        grad: [f * x[0], f * x[1], f * x[2]],
+    })
+}
 
 /// Pass 1. `xsph = Some((psi, tags))` switches the average velocity on for rebar particles.
 pub fn rates(nb: &Neighbours, e: &Ext, out: Rates, xsph: Option<(f64, &[Tag])>) {
@@ -53,28 +96,25 @@ fn rates_impl<const XSPH: bool>(nb: &Neighbours, e: &Ext, out: Rates, psi: f64, 
         .par_iter_mut()
         .zip(out.lgrad.par_iter_mut())
         .zip(out.xsph.par_iter_mut())
+        .zip(out.count.par_iter_mut())
         .enumerate()
         .with_min_len(MIN_LEN)
-        .for_each(|(i, ((drho, l), xs))| {
+        .for_each(|(i, (((drho, l), xs), count))| {
             let (pi, vi, hi) = (e.pos[i], e.vel[i], e.h[i]);
             let smooth = XSPH && tags[i].is_rebar();
             let mut d = 0.0;
             let mut lg = [0.0; 9];
             let mut s = [0.0; 3];
+            let mut k = 0u32;
             for &j in nb.of(i) {
                 let j = j as usize;
-                let x = sub(&pi, &e.pos[j]);
-                let r = dot(&x, &x).sqrt();
-                let h_ab = 0.5 * (hi + e.h[j]);
-                let (w, f) = if smooth {
-                    kernel::w_and_grad_factor(r, h_ab)
-                } else {
-                    (0.0, kernel::grad_factor(r, h_ab))
+                let Some(Pair { w, grad, .. }) = pair(e, &pi, hi, j, smooth) else {
+                    continue;
                 };
-                let grad = [f * x[0], f * x[1], f * x[2]];
+                k += 1;
                 let v = sub(&vi, &e.vel[j]);
                 let mj = e.mass[j];
-                let vol = mj / e.rho[j];
+                let vol = e.vol[j];
                 d += continuity::density_rate(mj, &v, &grad);
                 velocity_gradient::accumulate(&mut lg, vol, &v, &grad);
                 if smooth {
@@ -85,6 +125,7 @@ fn rates_impl<const XSPH: bool>(nb: &Neighbours, e: &Ext, out: Rates, psi: f64, 
                 }
             }
             *drho = d;
+            *count = k;
             *l = lg;
             *xs = if smooth {
                 [psi * s[0], psi * s[1], psi * s[2]]
@@ -103,14 +144,15 @@ pub struct ForceModel {
     pub artificial_stress: Option<(f64, f64)>,
 }
 
-/// Pass 2: SPH acceleration of each real particle and its share `sum_b m_a m_b Pi v_ab.grad / 2`
-/// of the viscous dissipation rate.
+/// Pass 2: SPH acceleration of each real particle, and its powers `[viscous, artificial]`: its
+/// share `sum_b m_a m_b Pi v_ab.grad / 2` of the viscous dissipation rate, and the power
+/// `m_a v_a . a_R` of the artificial-stress force on it (zero when that is off).
 pub fn accelerations(
     nb: &Neighbours,
     e: &Ext,
     m: ForceModel,
     acc: &mut [[f64; 3]],
-    visc: &mut [f64],
+    visc: &mut [[f64; 2]],
 ) {
     match m.artificial_stress {
         Some((w_dx, n)) => acc_impl::<true>(nb, e, m, w_dx, n, acc, visc),
@@ -125,7 +167,7 @@ fn acc_impl<const AS: bool>(
     w_dx: f64,
     n_exp: f64,
     acc: &mut [[f64; 3]],
-    visc: &mut [f64],
+    visc: &mut [[f64; 2]],
 ) {
     acc.par_iter_mut()
         .zip(visc.par_iter_mut())
@@ -135,19 +177,20 @@ fn acc_impl<const AS: bool>(
             let (pi, vi, hi, si, ci, rhoi) =
                 (e.pos[i], e.vel[i], e.h[i], e.sr2[i], e.c[i], e.rho[i]);
             let mut a = [0.0; 3];
+            let mut a_r = [0.0; 3];
             let mut power = 0.0;
             for &j in nb.of(i) {
                 let j = j as usize;
-                let x = sub(&pi, &e.pos[j]);
-                let r2 = dot(&x, &x);
-                let r = r2.sqrt();
-                let h_ab = 0.5 * (hi + e.h[j]);
-                let (w, f) = if AS {
-                    kernel::w_and_grad_factor(r, h_ab)
-                } else {
-                    (0.0, kernel::grad_factor(r, h_ab))
+                let Some(Pair {
+                    x,
+                    r2,
+                    h_ab,
+                    w,
+                    grad,
+                }) = pair(e, &pi, hi, j, AS)
+                else {
+                    continue;
                 };
-                let grad = [f * x[0], f * x[1], f * x[2]];
                 let v = sub(&vi, &e.vel[j]);
                 let sj = &e.sr2[j];
                 let mut s = [
@@ -161,8 +204,14 @@ fn acc_impl<const AS: bool>(
                 if AS {
                     let fac = artificial_stress::pair_factor(w, w_dx, n_exp);
                     let (ri, rj) = (&e.rs[i], &e.rs[j]);
+                    let mut r = [0.0; 6];
                     for k in 0..6 {
-                        s[k] += fac * (ri[k] + rj[k]);
+                        r[k] = fac * (ri[k] + rj[k]);
+                        s[k] += r[k];
+                    }
+                    let dr = momentum::acceleration(e.mass[j], &r, 0.0, &grad);
+                    for k in 0..3 {
+                        a_r[k] += dr[k];
                     }
                 }
                 let vx = dot(&v, &x);
@@ -185,6 +234,7 @@ fn acc_impl<const AS: bool>(
                 }
             }
             *a_out = a;
-            *p_out = 0.5 * e.mass[i] * power;
+            let p_r = if AS { e.mass[i] * dot(&vi, &a_r) } else { 0.0 };
+            *p_out = [0.5 * e.mass[i] * power, p_r];
         });
 }

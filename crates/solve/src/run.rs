@@ -155,6 +155,8 @@ struct Derived {
     dt_contact: f64,
     /// `W(dx, h0)` for the artificial stress.
     w_dx: f64,
+    /// Verlet skin of the neighbour lists.
+    skin: f64,
     names: Vec<String>,
 }
 
@@ -166,12 +168,16 @@ struct Workspace {
     rho: Vec<f64>,
     h: Vec<f64>,
     mass: Vec<f64>,
+    /// `m / rho` at the start of the step (pass 1).
+    vol: Vec<f64>,
     c: Vec<f64>,
     sr2: Vec<Sym6>,
     rs: Vec<Sym6>,
     drho: Vec<f64>,
     lgrad: Vec<[f64; 9]>,
-    visc: Vec<f64>,
+    /// Neighbours inside the support, per particle (pass 1).
+    count: Vec<u32>,
+    visc: Vec<[f64; 2]>,
     work: Vec<f64>,
     diss: Vec<f64>,
     contact: Vec<ParticleContact>,
@@ -184,6 +190,8 @@ struct Totals {
     support_force: f64,
     contact_energy: f64,
     viscous_power: f64,
+    /// Power of the artificial-stress forces.
+    artificial_power: f64,
     stress_work: f64,
     dissipation: f64,
 }
@@ -317,6 +325,7 @@ impl Solver {
             dt_contact,
             w_dx: kernel::w(dx, h0),
             names,
+            skin: 0.3 * dx,
         };
         Ok(Solver {
             scene,
@@ -334,6 +343,16 @@ impl Solver {
             last: Totals::default(),
             pairs: 0,
         })
+    }
+
+    /// Makes the next step search neighbours afresh (benchmarks time the search this way).
+    pub fn invalidate_neighbours(&mut self) {
+        self.nb.invalidate();
+    }
+
+    /// Ordered neighbour pairs (inside the support) of the last force evaluation.
+    pub fn neighbour_pairs(&self) -> u64 {
+        self.ws.count.iter().map(|&c| c as u64).sum()
     }
 
     pub fn checkpoint(&self) -> Checkpoint {
@@ -372,11 +391,22 @@ impl Solver {
         let st = &mut self.state;
         let ws = &mut self.ws;
         let model = &self.scene.model;
-        let h_max = st.h.iter().fold(0.0f64, |a, &b| a.max(b));
-        // Real particles followed by their mirror ghosts.
-        ws.pos.clear();
-        ws.pos.extend_from_slice(&st.pos);
-        self.mirrors.build(&mut ws.pos, kernel::SUPPORT * h_max);
+        // Real particles followed by their mirror ghosts. The ghost set and the neighbour lists
+        // are rebuilt together when the Verlet skin is used up (or a source left its plane's kept
+        // side); otherwise the ghosts follow their sources.
+        let skin = self.d.skin;
+        fill(&mut ws.pos, &st.pos);
+        let mut rebuild = self.nb.stale(&st.pos);
+        if !rebuild {
+            ws.pos.resize(n + self.mirrors.source.len(), [0.0; 3]);
+            rebuild = !self.mirrors.refresh_positions(&mut ws.pos, n);
+        }
+        if rebuild {
+            ws.pos.truncate(n);
+            let h_max = st.h.iter().fold(0.0f64, |a, &b| a.max(b));
+            self.mirrors
+                .build(&mut ws.pos, kernel::SUPPORT * h_max + skin);
+        }
         let n_ext = ws.pos.len();
         fill(&mut ws.vel, &st.vel);
         self.mirrors.extend_vec(&mut ws.vel);
@@ -391,8 +421,12 @@ impl Solver {
         ws.c.clear();
         ws.c.extend(st.mat.iter().map(|&m| self.d.sound[m as usize]));
         self.mirrors.extend_scalar(&mut ws.c);
-        self.nb.build(&ws.pos, &ws.h, n);
-        self.pairs += self.nb.pair_count();
+        ws.vol.clear();
+        ws.vol
+            .extend(ws.mass.iter().zip(&ws.rho).map(|(m, r)| m / r));
+        if rebuild {
+            self.nb.build(&ws.pos, &ws.h, n, skin);
+        }
 
         // Pass 1: rates.
         ws.drho.resize(n, 0.0);
@@ -409,14 +443,17 @@ impl Solver {
                 rho: &ws.rho,
                 h: &ws.h,
                 mass: &ws.mass,
+                vol: &ws.vol,
                 c: &ws.c,
                 sr2: &[],
                 rs: &[],
             };
+            ws.count.resize(n, 0);
             let out = Rates {
                 drho: &mut ws.drho,
                 lgrad: &mut ws.lgrad,
                 xsph: &mut st.xsph,
+                count: &mut ws.count,
             };
             passes::rates(
                 &self.nb,
@@ -425,6 +462,8 @@ impl Solver {
                 model.average_velocity.then_some((model.psi, &st.tag[..])),
             );
         }
+
+        self.pairs += ws.count.iter().map(|&c| c as u64).sum::<u64>();
 
         // Material update, erosion and the per-particle factors of pass 2.
         ws.work.resize(n, 0.0);
@@ -511,7 +550,7 @@ impl Solver {
         }
 
         // Pass 2: forces.
-        ws.visc.resize(n, 0.0);
+        ws.visc.resize(n, [0.0; 2]);
         {
             let e = Ext {
                 pos: &ws.pos,
@@ -519,6 +558,7 @@ impl Solver {
                 rho: &ws.rho,
                 h: &ws.h,
                 mass: &ws.mass,
+                vol: &[],
                 c: &ws.c,
                 sr2: &ws.sr2,
                 rs: &ws.rs,
@@ -572,7 +612,8 @@ impl Solver {
             t.impact_force -= c.from_impactor[2];
             t.support_force += c.from_supports[2];
             t.contact_energy += c.energy;
-            t.viscous_power += ws.visc[i];
+            t.viscous_power += ws.visc[i][0];
+            t.artificial_power += ws.visc[i][1];
             t.stress_work += ws.work[i];
             t.dissipation += ws.diss[i];
         }
@@ -633,6 +674,7 @@ impl Solver {
         self.energy.stress_work += self.last.stress_work;
         self.energy.material_dissipation += self.last.dissipation;
         self.energy.viscous += dt * self.last.viscous_power;
+        self.energy.artificial_stress_work += dt * self.last.artificial_power;
 
         let st = &mut self.state;
         let clamps = &self.scene.clamps;
