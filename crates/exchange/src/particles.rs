@@ -23,7 +23,13 @@ pub enum Tag {
 }
 
 impl Tag {
-    pub const ALL: [Tag; 5] = [Tag::Concrete, Tag::MainBar, Tag::Stirrup, Tag::Clamped, Tag::Body];
+    pub const ALL: [Tag; 5] = [
+        Tag::Concrete,
+        Tag::MainBar,
+        Tag::Stirrup,
+        Tag::Clamped,
+        Tag::Body,
+    ];
     pub fn name(self) -> &'static str {
         match self {
             Tag::Concrete => "concrete",
@@ -142,11 +148,22 @@ impl ParticleSet {
                 return Err(format!("array `{name}` has {l} entries for {n} particles"));
             }
         }
-        if let Some(m) = self.material.iter().find(|&&m| m as usize >= self.materials.len()) {
-            return Err(format!("material index {m} out of range (0..{})", self.materials.len()));
+        if let Some(m) = self
+            .material
+            .iter()
+            .find(|&&m| m as usize >= self.materials.len())
+        {
+            return Err(format!(
+                "material index {m} out of range (0..{})",
+                self.materials.len()
+            ));
         }
         for (i, inst) in self.materials.iter().enumerate() {
-            if let Some(m) = inst.matrix.as_deref().filter(|m| !self.scene.materials.contains_key(*m)) {
+            if let Some(m) = inst
+                .matrix
+                .as_deref()
+                .filter(|m| !self.scene.materials.contains_key(*m))
+            {
                 return Err(format!(
                     "material instance {i} (`{}`): matrix `{m}` is not one of the scene's materials",
                     inst.label()
@@ -160,8 +177,15 @@ impl ParticleSet {
                 ));
             }
         }
-        if let Some(c) = self.clamp.iter().find(|&&c| c != NO_CLAMP && c as usize >= self.scene.clamps.len()) {
-            return Err(format!("clamp index {c} out of range (0..{})", self.scene.clamps.len()));
+        if let Some(c) = self
+            .clamp
+            .iter()
+            .find(|&&c| c != NO_CLAMP && c as usize >= self.scene.clamps.len())
+        {
+            return Err(format!(
+                "clamp index {c} out of range (0..{})",
+                self.scene.clamps.len()
+            ));
         }
         Ok(())
     }
@@ -227,7 +251,11 @@ mod tests {
             clamp: vec![NO_CLAMP],
         };
         assert_eq!(set(inst.clone()).check(), Ok(()));
-        let e = set(MaterialInstance { matrix: Some("mortar".into()), ..inst.clone() }).check();
+        let e = set(MaterialInstance {
+            matrix: Some("mortar".into()),
+            ..inst.clone()
+        })
+        .check();
         assert!(e.unwrap_err().contains("matrix `mortar`"));
         let e = set(MaterialInstance { scale: 1.5, ..inst }).check();
         assert!(e.unwrap_err().contains("must be in (0, 1)"));

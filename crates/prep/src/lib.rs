@@ -39,6 +39,7 @@ pub struct Prepared {
 pub fn prepare(scene: &Scene, label: &str) -> Result<Prepared, SceneError> {
     let resolved = resolve::resolve(scene);
     rcsph_exchange::scene::validate::validate(&resolved, label)?;
+    rcsph_exchange::scene::validate::require_geometry(&resolved, label)?;
     let dx = resolved.numerics.dx;
     let mut draft = Draft::new(dx);
     let mut notes = Vec::new();

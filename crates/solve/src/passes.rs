@@ -116,7 +116,9 @@ fn rates_impl<const XSPH: bool>(nb: &Neighbours, e: &Ext, out: Rates, psi: f64, 
                 let mj = e.mass[j];
                 let vol = e.vol[j];
                 d += continuity::density_rate(mj, &v, &grad);
-                velocity_gradient::accumulate(&mut lg, vol, &v, &grad);
+                // Weight m_b, divided by rho_a below: the work conjugate of the momentum
+                // equation (docs/model.md, "velocity gradient"), not METHOD.md's m_b/rho_b.
+                velocity_gradient::accumulate(&mut lg, mj, &v, &grad);
                 if smooth {
                     let t = average_velocity::term(vol, &v, w);
                     for k in 0..3 {
@@ -126,7 +128,8 @@ fn rates_impl<const XSPH: bool>(nb: &Neighbours, e: &Ext, out: Rates, psi: f64, 
             }
             *drho = d;
             *count = k;
-            *l = lg;
+            let inv_rho = 1.0 / e.rho[i];
+            *l = lg.map(|x| x * inv_rho);
             *xs = if smooth {
                 [psi * s[0], psi * s[1], psi * s[2]]
             } else {

@@ -843,6 +843,8 @@ impl Solver {
         if fresh {
             history.write(&self.row()).map_err(out_err)?;
             self.write_frame(run)?;
+            // Every checkpoint has its history on disk, so a restart after SIGKILL keeps it.
+            history.flush().map_err(out_err)?;
             last_ckpt = Some(checkpoint::write(run, &self.checkpoint()).map_err(out_err)?);
         }
         signals::install();

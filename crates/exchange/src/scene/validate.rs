@@ -562,6 +562,20 @@ impl Checker<'_> {
     }
 }
 
+/// A scene that prep turns into particles needs something to fill. (The solver and the tests
+/// also handle scenes whose particles were built another way, so this is prep's check.)
+pub fn require_geometry(scene: &Scene, label: &str) -> Result<(), SceneError> {
+    if scene.beam.is_none() && scene.bodies.is_empty() {
+        return Err(SceneError::new(
+            label,
+            "beam",
+            "(missing)",
+            "a scene needs a [beam] or at least one [[bodies]]",
+        ));
+    }
+    Ok(())
+}
+
 /// Checks a parsed scene; `label` names the file in errors.
 pub fn validate(scene: &Scene, label: &str) -> Result<(), SceneError> {
     let c = Checker { label, scene };
@@ -569,13 +583,6 @@ pub fn validate(scene: &Scene, label: &str) -> Result<(), SceneError> {
     c.output()?;
     c.model()?;
     c.materials()?;
-    if scene.beam.is_none() && scene.bodies.is_empty() {
-        return Err(c.err(
-            "beam",
-            "(missing)",
-            "a scene needs a [beam] or at least one [[bodies]]",
-        ));
-    }
     if let Some(b) = &scene.beam {
         c.beam(b)?;
     }
