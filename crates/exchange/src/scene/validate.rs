@@ -139,8 +139,10 @@ impl Checker<'_> {
             "numerics.cfl",
             n.cfl,
             f64::MIN_POSITIVE,
-            1.0,
-            "a Courant number in (0, 1]",
+            4.0,
+            // Above about 0.5 explicit SPH goes unstable; values up to 4 are accepted so that a
+            // user can see the solver's instability guard stop such a run (tests/cli.rs).
+            "a Courant number in (0, 4] (0.1-0.5 is stable; 0.3 is the default)",
         )?;
         self.positive("numerics.end_time", n.end_time)?;
         self.non_negative("numerics.viscosity_alpha", n.viscosity_alpha)?;
