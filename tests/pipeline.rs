@@ -43,18 +43,35 @@ fn quick_workflow_runs_end_to_end_and_balances() {
     let out = tempfile::tempdir().unwrap();
     assert!(make_quick(out.path(), &[]).success(), "make quick failed");
     let run = out.path().join("quick/run");
-    for f in ["history.csv", "summary.json", "vtk/series.pvd", "plots/deflection.png", "cracks/crack_peak.png", "cracks/crack_peak.csv"] {
+    for f in [
+        "history.csv",
+        "summary.json",
+        "vtk/series.pvd",
+        "plots/deflection.png",
+        "cracks/crack_peak.png",
+        "cracks/crack_peak.csv",
+    ] {
         assert!(run.join(f).exists(), "missing {f}");
     }
-    let scene = rcsph_exchange::Scene::from_file(&root().join("workflows/k2000-4.4.toml"), &[]).unwrap();
+    let scene =
+        rcsph_exchange::Scene::from_file(&root().join("workflows/k2000-4.4.toml"), &[]).unwrap();
     let est = energy_balance(&scene);
     let disp = column(&run, "midspan_disp_m");
     let peak = disp.iter().cloned().fold(f64::MIN, f64::max);
-    println!("peak {peak:.4} m; D3 elastic {:.4} m, rigid-plastic {:.4} m", est.elastic, est.rigid_plastic);
+    println!(
+        "peak {peak:.4} m; D3 elastic {:.4} m, rigid-plastic {:.4} m",
+        est.elastic, est.rigid_plastic
+    );
     // The elastic estimate is a lower bound for a beam that cracks and yields.
-    assert!(peak > est.elastic, "peak {peak} below the elastic estimate {}", est.elastic);
+    assert!(
+        peak > est.elastic,
+        "peak {peak} below the elastic estimate {}",
+        est.elastic
+    );
 
-    let max_err = column(&run, "energy_error").iter().fold(0.0f64, |a, b| a.max(b.abs()));
+    let max_err = column(&run, "energy_error")
+        .iter()
+        .fold(0.0f64, |a, b| a.max(b.abs()));
     println!("max energy error {max_err:.3e}");
     assert!(max_err < 0.05, "energy error {max_err}");
 
@@ -66,11 +83,18 @@ fn quick_workflow_runs_end_to_end_and_balances() {
     let p_imp = column(&run, "impactor_momentum_z");
     let v_imp = column(&run, "impactor_vel_mps");
     let p_beam = column(&run, "momentum_z");
-    let integral = |f: &[f64]| -> f64 { (1..t.len()).map(|k| 0.5 * (f[k] + f[k - 1]) * (t[k] - t[k - 1])).sum() };
+    let integral = |f: &[f64]| -> f64 {
+        (1..t.len())
+            .map(|k| 0.5 * (f[k] + f[k - 1]) * (t[k] - t[k - 1]))
+            .sum()
+    };
     let f_imp = column(&run, "impact_force_n");
     let f_sup = column(&run, "support_force_n");
-    let set: rcsph_exchange::ParticleSet =
-        rcsph_exchange::codec::read_file(rcsph_exchange::FileKind::ParticleSet, &out.path().join("quick/particles.bin")).unwrap();
+    let set: rcsph_exchange::ParticleSet = rcsph_exchange::codec::read_file(
+        rcsph_exchange::FileKind::ParticleSet,
+        &out.path().join("quick/particles.bin"),
+    )
+    .unwrap();
     let m_imp = p_imp[0] / v_imp[0]; // the impactor's share in this symmetry model
     let n = t.len() - 1;
     let g = 9.81;
@@ -79,13 +103,22 @@ fn quick_workflow_runs_end_to_end_and_balances() {
     let dp_sys = dp_imp + p_beam[n] - p_beam[0];
     let sys_residual = dp_sys - (integral(&f_sup) - (set.total_mass() + m_imp) * g * t[n]);
     println!("impactor dp {dp_imp:.2} N s (residual {imp_residual:.3e}); system dp {dp_sys:.2} N s (residual {sys_residual:.3e})");
-    assert!(imp_residual.abs() < 0.01 * dp_imp.abs(), "impactor impulse off by {imp_residual}");
-    assert!(sys_residual.abs() < 0.05 * dp_imp.abs(), "system impulse off by {sys_residual}");
+    assert!(
+        imp_residual.abs() < 0.01 * dp_imp.abs(),
+        "impactor impulse off by {imp_residual}"
+    );
+    assert!(
+        sys_residual.abs() < 0.05 * dp_imp.abs(),
+        "system impulse off by {sys_residual}"
+    );
 
     // Cracks at the soffit near mid-span in the last frame.
     let last = std::fs::read_dir(run.join("frames")).unwrap().count() - 1;
-    let frame: rcsph_exchange::Frame =
-        rcsph_exchange::codec::read_file(rcsph_exchange::FileKind::Frame, &rcsph_exchange::frame::rundir::frame_path(&run, last)).unwrap();
+    let frame: rcsph_exchange::Frame = rcsph_exchange::codec::read_file(
+        rcsph_exchange::FileKind::Frame,
+        &rcsph_exchange::frame::rundir::frame_path(&run, last),
+    )
+    .unwrap();
     let dx = set.scene.numerics.dx;
     let soffit_cracked = (0..frame.len())
         .filter(|&i| frame.tag[i] == 0)
@@ -107,13 +140,21 @@ fn quick_workflow_runs_end_to_end_and_balances() {
 #[ignore = "fails: the 25 mm K2000 model collapses (issue 6, docs/validation.md)"]
 fn quick_peak_is_below_the_rigid_plastic_estimate_and_rebounds() {
     let out = tempfile::tempdir().unwrap();
-    assert!(make_quick(out.path(), &["QUICK_END=0.06"]).success(), "make quick failed");
+    assert!(
+        make_quick(out.path(), &["QUICK_END=0.06"]).success(),
+        "make quick failed"
+    );
     let run = out.path().join("quick/run");
-    let scene = rcsph_exchange::Scene::from_file(&root().join("workflows/k2000-4.4.toml"), &[]).unwrap();
+    let scene =
+        rcsph_exchange::Scene::from_file(&root().join("workflows/k2000-4.4.toml"), &[]).unwrap();
     let est = energy_balance(&scene);
     let disp = column(&run, "midspan_disp_m");
     let peak = disp.iter().cloned().fold(f64::MIN, f64::max);
-    assert!(peak < est.rigid_plastic, "peak {peak} above the rigid-plastic estimate {}", est.rigid_plastic);
+    assert!(
+        peak < est.rigid_plastic,
+        "peak {peak} above the rigid-plastic estimate {}",
+        est.rigid_plastic
+    );
     assert!(*disp.last().unwrap() < 0.9 * peak, "no rebound");
 }
 
