@@ -41,8 +41,11 @@ keep = "negative"
 }
 
 struct Outcome {
-    /// |sum m v| / sum m |v| at worst over the run.
+    /// In-plane |sum m v| / sum m |v| at worst over the run. (The z planes are mirror walls, so
+    /// they may exchange z momentum.)
     momentum: f64,
+    /// Largest out-of-plane speed at the end over U: zero by symmetry, grows from round-off.
+    out_of_plane: f64,
     /// Centre-of-mass x velocity of the left ring at the end (it started at +U).
     left_velocity: f64,
     /// Particles with no other particle within 1.5 dx at the end.
@@ -81,7 +84,7 @@ fn run(dx: f64, artificial: bool, end: f64) -> Outcome {
         let scale: f64 = (0..n)
             .map(|i| s.state.mass[i] * s.state.vel[i].iter().map(|v| v * v).sum::<f64>().sqrt())
             .sum();
-        let p = r.momentum.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let p = (r.momentum[0].powi(2) + r.momentum[1].powi(2)).sqrt();
         worst = worst.max(p / scale);
         assert!(r.energy_error.is_finite());
     }
@@ -101,8 +104,10 @@ fn run(dx: f64, artificial: bool, end: f64) -> Outcome {
     let mut nb = Neighbours::default();
     nb.build(&s.state.pos, &vec![0.75 * dx; n], n, 0.0);
     let isolated = (0..n).filter(|&i| nb.of(i).is_empty()).count();
+    let out_of_plane = s.state.vel.iter().map(|v| v[2].abs()).fold(0.0, f64::max) / U;
     Outcome {
         momentum: worst,
+        out_of_plane,
         left_velocity: mv / m,
         isolated,
         spread,
@@ -114,8 +119,8 @@ fn run(dx: f64, artificial: bool, end: f64) -> Outcome {
 fn rings_conserve_momentum_and_stay_whole() {
     let o = run(0.001, true, 5e-5);
     eprintln!(
-        "B2 dx 1 mm, artificial stress: {} particles, momentum error {:e}, left ring velocity {:.1} m/s (started +{U}), isolated {}, spread {:.3}",
-        o.particles, o.momentum, o.left_velocity, o.isolated, o.spread
+        "B2 dx 1 mm, artificial stress: {} particles, in-plane momentum error {:e}, max |v_z|/U {:.1e}, left ring velocity {:.1} m/s (started +{U}), isolated {}, spread {:.3}",
+        o.particles, o.momentum, o.out_of_plane, o.left_velocity, o.isolated, o.spread
     );
     assert!(o.momentum < 1e-12, "momentum {}", o.momentum);
     assert!(
@@ -137,10 +142,9 @@ fn rings_without_artificial_stress() {
     for (dx, artificial) in [(0.001, false), (0.001, true)] {
         let o = run(dx, artificial, 2e-4);
         eprintln!(
-            "B2 dx {dx}, artificial stress {artificial}: {} particles, momentum error {:e}, left ring velocity {:.1} m/s, isolated {}, spread {:.3}",
-            o.particles, o.momentum, o.left_velocity, o.isolated, o.spread
+            "B2 dx {dx}, artificial stress {artificial}: {} particles, in-plane momentum error {:e}, max |v_z|/U {:.1e}, left ring velocity {:.1} m/s, isolated {}, spread {:.3}",
+            o.particles, o.momentum, o.out_of_plane, o.left_velocity, o.isolated, o.spread
         );
-        // Round-off accumulates over the 2500 steps while the rings slow down (the scale).
-        assert!(o.momentum < 1e-10);
+        assert!(o.momentum < 1e-12);
     }
 }
