@@ -906,7 +906,8 @@ impl Solver {
             wall_s: wall,
             threads,
             particle_steps_per_s: (n as f64 * steps as f64) / wall.max(1e-12),
-            pair_interactions_per_s: self.pairs as f64 / wall.max(1e-12),
+            // Both neighbour passes visit every ordered pair.
+            pair_interactions_per_s: 2.0 * self.pairs as f64 / wall.max(1e-12),
             mean_neighbours: self.pairs as f64 / (n as f64 * steps.max(1) as f64),
             peak_midspan_disp_m: self.peaks.midspan,
             peak_midspan_time_s: self.peaks.midspan_time,

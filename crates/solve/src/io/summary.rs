@@ -10,6 +10,8 @@ pub struct Summary {
     pub wall_s: f64,
     pub threads: usize,
     pub particle_steps_per_s: f64,
+    /// Ordered neighbour pairs (inside the support) per second, counted once in each of the
+    /// two neighbour passes.
     pub pair_interactions_per_s: f64,
     /// Mean neighbours per particle over the run.
     pub mean_neighbours: f64,
