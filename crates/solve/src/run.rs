@@ -313,7 +313,22 @@ impl Solver {
             f64::INFINITY
         };
         let h0 = scene.numerics.eta * dx;
-        let mirrors = Mirrors::new(&scene.symmetry_planes).map_err(RunError::Input)?;
+        let planes = &scene.symmetry_planes;
+        for (a, p) in planes.iter().enumerate() {
+            for q in &planes[a + 1..] {
+                let gap = (p.at - q.at).abs();
+                if p.axis == q.axis && gap < kernel::SUPPORT * h0 {
+                    return Err(RunError::Input(format!(
+                        "symmetry_planes: the planes at {} and {} on the same axis are {gap} apart, less than \
+                         the kernel support 2h = {}; a slab between mirror planes must be at least that thick",
+                        p.at,
+                        q.at,
+                        kernel::SUPPORT * h0
+                    )));
+                }
+            }
+        }
+        let mirrors = Mirrors::new(planes).map_err(RunError::Input)?;
         let names = instances.iter().map(|m| m.label()).collect();
         let d = Derived {
             dx,

@@ -134,3 +134,24 @@ fn front_speed_and_plateau_stress_fine() {
         assert!((speed - 1.0).abs() < 0.03 && (plateau - 1.0).abs() < 0.05);
     }
 }
+
+#[test]
+fn slab_thinner_than_the_support_is_refused() {
+    // Two parallel mirror planes 2 dx apart: single reflections cannot fill a 2.6 dx support.
+    let dx = 0.005;
+    let sc = scene(&scene_text(dx, 2, 1e-4));
+    let set = particle_set(
+        sc.clone(),
+        vec![Part::new(
+            lattice([0.0; 3], [0.1, 2.0 * dx, 2.0 * dx], dx),
+            "bar",
+        )],
+    );
+    match Solver::new(&set, sc) {
+        Err(e) => {
+            assert_eq!(e.exit_code(), 2);
+            assert!(e.to_string().contains("symmetry_planes"), "{e}");
+        }
+        Ok(_) => panic!("a 2 dx slab between mirror planes was accepted"),
+    }
+}
