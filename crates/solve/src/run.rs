@@ -313,7 +313,22 @@ impl Solver {
             f64::INFINITY
         };
         let h0 = scene.numerics.eta * dx;
-        let mirrors = Mirrors::new(&scene.symmetry_planes).map_err(RunError::Input)?;
+        let planes = &scene.symmetry_planes;
+        for (a, p) in planes.iter().enumerate() {
+            for q in &planes[a + 1..] {
+                let gap = (p.at - q.at).abs();
+                if p.axis == q.axis && gap < kernel::SUPPORT * h0 {
+                    return Err(RunError::Input(format!(
+                        "symmetry_planes: the planes at {} and {} on the same axis are {gap} apart, less than \
+                         the kernel support 2h = {}; a slab between mirror planes must be at least that thick",
+                        p.at,
+                        q.at,
+                        kernel::SUPPORT * h0
+                    )));
+                }
+            }
+        }
+        let mirrors = Mirrors::new(planes).map_err(RunError::Input)?;
         let names = instances.iter().map(|m| m.label()).collect();
         let d = Derived {
             dx,
@@ -908,7 +923,8 @@ impl Solver {
             wall_s: wall,
             threads,
             particle_steps_per_s: (n as f64 * steps as f64) / wall.max(1e-12),
-            pair_interactions_per_s: self.pairs as f64 / wall.max(1e-12),
+            // Both neighbour passes visit every ordered pair.
+            pair_interactions_per_s: 2.0 * self.pairs as f64 / wall.max(1e-12),
             mean_neighbours: self.pairs as f64 / (n as f64 * steps.max(1) as f64),
             peak_midspan_disp_m: self.peaks.midspan,
             peak_midspan_time_s: self.peaks.midspan_time,
