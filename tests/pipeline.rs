@@ -216,8 +216,11 @@ fn killed_run_resumes_to_the_same_history() {
 /// lattice along x), over every bar, in units of dx, in the last frame of `run`.
 fn largest_bar_gap(run: &Path, dx: f64) -> f64 {
     let last = std::fs::read_dir(run.join("frames")).unwrap().count() - 1;
-    let f: rcsph_exchange::Frame =
-        rcsph_exchange::codec::read_file(rcsph_exchange::FileKind::Frame, &rcsph_exchange::frame::rundir::frame_path(run, last)).unwrap();
+    let f: rcsph_exchange::Frame = rcsph_exchange::codec::read_file(
+        rcsph_exchange::FileKind::Frame,
+        &rcsph_exchange::frame::rundir::frame_path(run, last),
+    )
+    .unwrap();
     let mut bars: std::collections::BTreeMap<(i64, i64), Vec<(f64, [f64; 3])>> = Default::default();
     for i in 0..f.len() {
         if f.tag[i] != rcsph_exchange::Tag::MainBar as u8 {
@@ -231,7 +234,10 @@ fn largest_bar_gap(run: &Path, dx: f64) -> f64 {
     for line in bars.values_mut() {
         line.sort_by(|a, b| a.0.total_cmp(&b.0));
         for w in line.windows(2) {
-            let d = (0..3).map(|k| (w[1].1[k] - w[0].1[k]).powi(2)).sum::<f64>().sqrt();
+            let d = (0..3)
+                .map(|k| (w[1].1[k] - w[0].1[k]).powi(2))
+                .sum::<f64>()
+                .sqrt();
             worst = worst.max(d / dx);
         }
     }
@@ -252,12 +258,39 @@ fn average_velocity_keeps_the_rebar_together() {
         let flag = format!("model.average_velocity={avg}");
         run_ok(
             "rcsph-prep",
-            &[scene.to_str().unwrap(), "-o", p.to_str().unwrap(), "--set", "numerics.dx=0.025", "--set", "numerics.end_time=0.02", "--set", &flag],
+            &[
+                scene.to_str().unwrap(),
+                "-o",
+                p.to_str().unwrap(),
+                "--set",
+                "numerics.dx=0.025",
+                "--set",
+                "numerics.end_time=0.02",
+                "--set",
+                &flag,
+            ],
         );
         let run = dir.path().join("run");
-        run_ok("rcsph-solve", &[p.to_str().unwrap(), "-o", run.to_str().unwrap(), "--threads", "2", "--quiet"]);
+        run_ok(
+            "rcsph-solve",
+            &[
+                p.to_str().unwrap(),
+                "-o",
+                run.to_str().unwrap(),
+                "--threads",
+                "2",
+                "--quiet",
+            ],
+        );
         gaps.push(largest_bar_gap(&run, dx));
     }
-    println!("largest main-bar gap at 20 ms: {:.3} dx with psi = 0.3, {:.3} dx without", gaps[0], gaps[1]);
-    assert!(gaps[0] < 1.5, "bar particles separate with the average velocity: {:.3} dx", gaps[0]);
+    println!(
+        "largest main-bar gap at 20 ms: {:.3} dx with psi = 0.3, {:.3} dx without",
+        gaps[0], gaps[1]
+    );
+    assert!(
+        gaps[0] < 1.5,
+        "bar particles separate with the average velocity: {:.3} dx",
+        gaps[0]
+    );
 }
