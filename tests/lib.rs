@@ -104,18 +104,16 @@ pub fn energy_balance(scene: &rcsph_exchange::Scene) -> EnergyBalance {
         _ => panic!("concrete must be dppc"),
     };
     // Tension steel: the bars below mid-depth.
-    let (mut a_s, mut a_s_fy, mut a_s_fy_d) = (0.0, 0.0, 0.0);
+    let (mut a_s_fy, mut a_s_fy_d) = (0.0, 0.0);
     for bar in beam.bars.iter().filter(|b| b.z < beam.depth / 2.0) {
         let a = std::f64::consts::PI * bar.diameter.powi(2) / 4.0;
         let fy = scene.materials[&bar.material].yield_strength().unwrap();
-        a_s += a;
         a_s_fy += a * fy;
         a_s_fy_d += a * fy * (beam.depth - bar.z);
     }
     let d = a_s_fy_d / a_s_fy;
     let a_block = a_s_fy / (0.85 * fc * beam.width);
     let m_u = a_s_fy * (d - a_block / 2.0);
-    let _ = a_s;
     let l = beam.span;
     let p_us = 4.0 * m_u / l;
     let ei = concrete.youngs_modulus() * beam.width * beam.depth.powi(3) / 12.0;

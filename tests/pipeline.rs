@@ -221,7 +221,9 @@ fn largest_bar_gap(run: &Path, dx: f64) -> f64 {
         &rcsph_exchange::frame::rundir::frame_path(run, last),
     )
     .unwrap();
-    let mut bars: std::collections::BTreeMap<(i64, i64), Vec<(f64, [f64; 3])>> = Default::default();
+    // (y, z) lattice row of a bar -> (initial x, current position) of its particles.
+    type Bars = std::collections::BTreeMap<(i64, i64), Vec<(f64, [f64; 3])>>;
+    let mut bars = Bars::default();
     for i in 0..f.len() {
         if f.tag[i] != rcsph_exchange::Tag::MainBar as u8 {
             continue;

@@ -196,12 +196,17 @@ mod tests {
     use super::*;
     use crate::codec::{decode, encode, FileKind};
 
-    #[test]
-    fn particle_set_round_trips_through_the_codec() {
+    /// One elastic sphere: the smallest valid scene.
+    fn one_sphere_scene() -> Scene {
         let text = "title = \"t\"\n[numerics]\ndx = 0.01\n[materials.c]\nmodel = \"elastic\"\ndensity = 2350.0\n\
                     youngs_modulus = 2.05e10\npoisson_ratio = 0.17\n[[bodies]]\nmaterial = \"c\"\n\
                     shape = { type = \"sphere\", centre = [0.0, 0.0, 0.1], radius = 0.1 }\n";
-        let scene = Scene::from_toml_str(text, "t", &[]).unwrap();
+        Scene::from_toml_str(text, "t", &[]).unwrap()
+    }
+
+    #[test]
+    fn particle_set_round_trips_through_the_codec() {
+        let scene = one_sphere_scene();
         let spec = scene.materials["c"].clone();
         let set = ParticleSet {
             scene,
@@ -227,10 +232,7 @@ mod tests {
 
     #[test]
     fn check_rejects_an_unknown_matrix_and_a_composite_scale_outside_0_1() {
-        let text = "title = \"t\"\n[numerics]\ndx = 0.01\n[materials.c]\nmodel = \"elastic\"\ndensity = 2350.0\n\
-                    youngs_modulus = 2.05e10\npoisson_ratio = 0.17\n[[bodies]]\nmaterial = \"c\"\n\
-                    shape = { type = \"sphere\", centre = [0.0, 0.0, 0.1], radius = 0.1 }\n";
-        let scene = Scene::from_toml_str(text, "t", &[]).unwrap();
+        let scene = one_sphere_scene();
         let inst = MaterialInstance {
             name: "c".into(),
             spec: scene.materials["c"].clone(),

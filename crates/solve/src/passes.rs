@@ -117,7 +117,7 @@ fn rates_impl<const XSPH: bool>(nb: &Neighbours, e: &Ext, out: Rates, psi: f64, 
                 let vol = e.vol[j];
                 d += continuity::density_rate(mj, &v, &grad);
                 // Weight m_b, divided by rho_a below: the work conjugate of the momentum
-                // equation (docs/model.md, "velocity gradient"), not METHOD.md's m_b/rho_b.
+                // equation (docs/model.md section 12), not METHOD.md's m_b/rho_b.
                 velocity_gradient::accumulate(&mut lg, mj, &v, &grad);
                 if smooth {
                     let t = average_velocity::term(vol, &v, w);

@@ -4,7 +4,7 @@
 //! equation `sum_b m_b (sigma_a/rho_a^2 + sigma_b/rho_b^2) grad`, and where neighbours differ in
 //! density (rebar cells in concrete) the strain rate the materials see then does not match the
 //! work the forces do: the K2000 beam's energy error grew 0.8 %/ms. With `m_b / rho_a` it is
-//! conserved to 1e-4 (docs/model.md section 11; `tests/composite_beam.rs`). The two agree where
+//! conserved to 1e-4 (docs/model.md sections 11-12; `tests/pipeline.rs`). The two agree where
 //! `rho_a = rho_b`. The caller passes the weight `m_b` and divides the sum by `rho_a`.
 
 use nalgebra::Matrix3;

@@ -1,5 +1,7 @@
 //! Test-only scene builders: a scene from TOML text and particle sets filled on a cubic lattice.
-//! (rcsph-prep builds real particle sets; the solver tests must not depend on it.)
+//! The solver's own tests build their scenes here, by hand, so that each test controls every
+//! particle and a change in rcsph-prep cannot move a solver verification number. Only
+//! `composite_beam.rs`, which is about prep's rebar cells, builds its set with rcsph-prep.
 #![allow(dead_code)]
 
 use rcsph_exchange::particles::NO_CLAMP;
