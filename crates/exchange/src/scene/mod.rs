@@ -80,6 +80,9 @@ pub enum TensionDamage {
     Scalar,
     /// Each principal tensile stress scaled by its own `phi_i^2`.
     Orthotropic,
+    /// Cracks close under compression: the tensile principal values of the effective stress
+    /// are scaled by `phi_t`, the compressive ones kept (docs/model.md 9).
+    Unilateral,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]

@@ -46,6 +46,7 @@ impl Compression {
 pub enum Reading {
     Scalar,
     Orthotropic,
+    Unilateral,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -145,6 +146,26 @@ impl Tension {
                 }
                 from_matrix(&(v * m * v.transpose()))
             }
+            Reading::Unilateral => {
+                let phi = (1.0 - d[0]) * (1.0 - d[1]) * (1.0 - d[2]);
+                if phi == 1.0 {
+                    return *sigma_bar;
+                }
+                // sigma = phi <sigma_bar>+ + <sigma_bar>-, the spectral split of the effective
+                // stress: a crack (of any direction) transmits compression as if intact.
+                let (vals, v) = principal_frame(sigma_bar);
+                if vals.iter().all(|&s| s <= 0.0) {
+                    return *sigma_bar;
+                }
+                let scaled = nalgebra::Matrix3::from_diagonal(&nalgebra::Vector3::from_fn(|k, _| {
+                    if vals[k] > 0.0 {
+                        phi * vals[k]
+                    } else {
+                        vals[k]
+                    }
+                }));
+                from_matrix(&(v * scaled * v.transpose()))
+            }
         }
     }
 
@@ -204,5 +225,26 @@ mod tests {
         // No tensile effective stress, no damage, whatever the strain.
         let mut d = [0.0; 3];
         assert!(!t.grow(&mut d, &[-1e6, 0.0, 0.0, 0.0, 0.0, 0.0], &step));
+    }
+
+    #[test]
+    fn unilateral_reading_keeps_compression_and_scales_tension() {
+        let t = Tension::new(20.5e9, 3.16e6, 50.0, Reading::Unilateral);
+        let strain = [1e-3, 0.0, 0.0, 0.0, 0.0, 0.0];
+        // Principal stresses 2 MPa (x) and -10 MPa (z): only the tensile one scales, by
+        // phi_t = (1 - 0.5)(1 - 0.2) = 0.4.
+        let s = t.apply(&[0.5, 0.2, 0.0], &[2e6, 0.0, -10e6, 0.0, 0.0, 0.0], &strain);
+        assert!((s[0] - 0.8e6).abs() < 1e-6 && (s[2] + 10e6).abs() < 1e-6, "{s:?}");
+        // A fully cracked particle carries all of a compressive state and nothing in tension.
+        let c = [-3e6, -1e6, -2e6, 0.5e6, 0.2e6, -0.3e6];
+        let s = t.apply(&[1.0, 1.0, 1.0], &c, &strain);
+        assert!(c.iter().zip(&s).all(|(a, b)| (a - b).abs() < 1e-6), "{s:?}");
+        let s = t.apply(&[1.0, 0.0, 0.0], &[1e6, 2e6, 3e6, 0.4e6, 0.0, 0.1e6], &strain);
+        assert!(s.iter().all(|v| v.abs() < 1e-6), "{s:?}");
+        // A pure shear (principal +tau, -tau) keeps its compressive half: the result is the
+        // uniaxial compression -tau along the compressive direction (1, -1)/sqrt2.
+        let s = t.apply(&[1.0, 0.0, 0.0], &[0.0, 0.0, 0.0, 2e6, 0.0, 0.0], &strain);
+        let want = [-1e6, -1e6, 0.0, 1e6, 0.0, 0.0];
+        assert!(want.iter().zip(&s).all(|(a, b)| (a - b).abs() < 1e-6), "{s:?}");
     }
 }

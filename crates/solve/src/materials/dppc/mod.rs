@@ -65,6 +65,7 @@ impl Switches {
             TensionDamage::Off => None,
             TensionDamage::Scalar => Some(Reading::Scalar),
             TensionDamage::Orthotropic => Some(Reading::Orthotropic),
+            TensionDamage::Unilateral => Some(Reading::Unilateral),
         };
         Self {
             cap: m.cap,
