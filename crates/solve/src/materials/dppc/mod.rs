@@ -355,20 +355,23 @@ impl Material for Dppc {
             }
         }
         if let (Some(t), Some(k)) = (self.tension, self.layout.damage_t) {
-            if flags & flag::CRACKED == 0 {
-                let i1 = trace(&c.sigma_bar);
-                // Largest principal stress <= I1/3 + (2/sqrt3) sqrt(J2): skip the eigen-solve
-                // where even that bound is below st.
-                let bound = i1 / 3.0 + 2.0 / 3f64.sqrt() * j2(&c.sigma_bar).sqrt();
-                let cone_tension = matches!(c.surface, Surface::Cone | Surface::Apex) && i1 > 0.0;
-                let rankine = bound >= t.st * (1.0 - 1e-9)
-                    && max_principal(&c.sigma_bar) >= t.st * (1.0 - 1e-9);
-                if cone_tension || rankine {
-                    flags |= flag::CRACKED;
+            // The tensile strength is reached in this step: a cone (or apex) return on the
+            // tensile side, or the largest principal effective stress at st. Cracks open, and
+            // damage grows, only then (deviation 9.9): a cracked particle that is compressed
+            // later (cone dilatancy makes its lateral strains grow) keeps its damage as it is.
+            let i1 = trace(&c.sigma_bar);
+            // Largest principal stress <= I1/3 + (2/sqrt3) sqrt(J2): skip the eigen-solve
+            // where even that bound is below st.
+            let bound = i1 / 3.0 + 2.0 / 3f64.sqrt() * j2(&c.sigma_bar).sqrt();
+            let cone_tension = matches!(c.surface, Surface::Cone | Surface::Apex) && i1 > 0.0;
+            let active = cone_tension
+                || (bound >= t.st * (1.0 - 1e-9)
+                    && max_principal(&c.sigma_bar) >= t.st * (1.0 - 1e-9));
+            if active {
+                flags |= flag::CRACKED;
+                if t.grow(&mut h[k..k + 3], &c.sigma_bar, step) {
+                    damaged = true;
                 }
-            }
-            if flags & flag::CRACKED != 0 && t.grow(&mut h[k..k + 3], &c.sigma_bar, step) {
-                damaged = true;
             }
         }
         if let Some(k) = self.layout.flags {

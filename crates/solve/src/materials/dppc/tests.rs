@@ -347,3 +347,33 @@ fn stress_work_is_stored_plus_dissipated_energy() {
         }
     }
 }
+
+/// Deviation 9.9 (docs/model.md): tensile damage grows only in a step where the tensile strength
+/// is reached. A cracked particle whose total strain across some direction exceeds `st/E` (an
+/// earlier opening, or cone dilatancy) while its effective stress there is well below `st`
+/// keeps its damage; METHOD.md's rule as first implemented ("cracked once, then damage follows
+/// the strain") would have raised it at once.
+#[test]
+fn tensile_damage_grows_only_at_the_tensile_strength() {
+    let m = Dppc::new(&k2000(), &all_on());
+    let mut h = vec![0.0; m.history_len()];
+    m.init_history(&mut h);
+    let flags = m.layout.flags.unwrap();
+    let dt = m.layout.damage_t.unwrap();
+    h[flags] = flag::CRACKED as f64;
+    // Effective stress 1 MPa across y (a third of st), total strain 1e-3 across y (6.5 st/E).
+    h[SIGMA_BAR + 1] = 1e6;
+    let strain = [0.0, 1e-3, 0.0, 0.0, 0.0, 0.0];
+    let mut s = [0.0; 6];
+    m.update(&mut s, &mut h, &step([0.0; 6], strain));
+    assert_eq!(&h[dt..dt + 3], &[0.0; 3], "below st: no damage growth");
+    assert!((s[1] - 1e6).abs() < 1e-6, "{s:?}");
+    // Pulled to the strength (a uniaxial trial beyond st returns to the cone in tension):
+    // damage appears, from the total strain.
+    let e = 20.5e9;
+    let deps = [0.0, 3e6 / e, 0.0, 0.0, 0.0, 0.0];
+    m.update(&mut s, &mut h, &step(deps, strain));
+    let t = m.tension.unwrap();
+    let want = t.loss(1e-3, 0.01);
+    assert!(want > 0.2 && (h[dt] - want).abs() < 1e-12, "{:?} vs {want}", &h[dt..dt + 3]);
+}
