@@ -68,6 +68,27 @@ fn quick_workflow_runs_end_to_end_and_balances() {
         "peak {peak} below the elastic estimate {}",
         est.elastic
     );
+    // The beam stops and comes back: the peak is inside the run, and by the end the deflection
+    // has recovered at least half of the elastic part P_us/k that D3 step 5 expects to come
+    // back (1.6 mm for the assumed section). A beam that collapses (the reading of
+    // docs/validation.md before the orthotropic default) keeps falling and fails here.
+    let last = *disp.last().unwrap();
+    let recovery = est.p_us / est.k;
+    println!(
+        "end {last:.4} m, recovered {:.4} m (D3 elastic recovery {recovery:.4} m)",
+        peak - last
+    );
+    assert!(
+        peak - last > 0.5 * recovery,
+        "no recovery after the peak: peak {peak}, end {last}, P_us/k {recovery}"
+    );
+    // Regression guard, not the D3 criterion (that one is the ignored test below): the 25 mm
+    // model peaks 8 % above the rigid-plastic estimate; a collapse would pass 10 %.
+    assert!(
+        peak < 1.1 * est.rigid_plastic,
+        "peak {peak} more than 10 % above the rigid-plastic estimate {}",
+        est.rigid_plastic
+    );
 
     let max_err = column(&run, "energy_error")
         .iter()
@@ -132,18 +153,15 @@ fn quick_workflow_runs_end_to_end_and_balances() {
     assert!(soffit_cracked > 0, "no crack at the soffit near mid-span");
 }
 
-/// Issue 6's remaining sanity checks, which the 25 mm quick model does NOT pass yet: measured,
-/// the peak exceeds the rigid-plastic estimate (63 mm) and the beam does not come back within
-/// 60 ms (docs/validation.md). Kept so the gap stays visible: `cargo test --release -p rcsph-e2e
-/// --test pipeline -- --ignored`.
+/// Issue 6's criterion that the 25 mm quick model does NOT meet yet: the peak below the D3
+/// rigid-plastic estimate (63.1 mm for the assumed section). Measured 68.1 mm at 42 ms with the
+/// orthotropic default (docs/validation.md), 8 % above. Kept so the gap stays visible:
+/// `cargo test --release -p rcsph-e2e --test pipeline -- --ignored`.
 #[test]
-#[ignore = "fails: the 25 mm K2000 model collapses (issue 6, docs/validation.md)"]
-fn quick_peak_is_below_the_rigid_plastic_estimate_and_rebounds() {
+#[ignore = "fails: the 25 mm K2000 quick model peaks 8 % above the rigid-plastic estimate (issue 6)"]
+fn quick_peak_is_below_the_rigid_plastic_estimate() {
     let out = tempfile::tempdir().unwrap();
-    assert!(
-        make_quick(out.path(), &["QUICK_END=0.06"]).success(),
-        "make quick failed"
-    );
+    assert!(make_quick(out.path(), &[]).success(), "make quick failed");
     let run = out.path().join("quick/run");
     let scene =
         rcsph_exchange::Scene::from_file(&root().join("workflows/k2000-4.4.toml"), &[]).unwrap();
@@ -155,7 +173,6 @@ fn quick_peak_is_below_the_rigid_plastic_estimate_and_rebounds() {
         "peak {peak} above the rigid-plastic estimate {}",
         est.rigid_plastic
     );
-    assert!(*disp.last().unwrap() < 0.9 * peak, "no rebound");
 }
 
 /// Issue 6: SIGKILL the solver mid-run, run the workflow again, get the uninterrupted history.

@@ -76,7 +76,13 @@ fn main() {
     let peak = full.history.iter().map(|p| p.1).fold(0.0, f64::max);
     println!(
         "{:<8} {:>9} {:>7} {:>9} {:>10} {:>16} {:>22}",
-        "model", "particles", "steps", "wall s", "wall/full", "particle-steps/s", "max |d - d_full|/peak"
+        "model",
+        "particles",
+        "steps",
+        "wall s",
+        "wall/full",
+        "particle-steps/s",
+        "max |d - d_full|/peak"
     );
     for (sym, r) in &runs {
         let worst = full.history[1..]

@@ -77,11 +77,19 @@ fn cases() -> Vec<(&'static str, &'static str, String)> {
         ("elastic, every switch off", ELASTIC, with(&[])),
         ("dppc, every switch off (cone only)", DPPC, with(&[])),
         ("dppc + cap", DPPC, with(&[("cap", "true")])),
-        ("dppc + cap + both damages (defaults)", DPPC, with(&defaults)),
+        (
+            "dppc + cap + both damages (defaults)",
+            DPPC,
+            with(&defaults),
+        ),
         (
             "dppc defaults, unilateral tension damage",
             DPPC,
-            with(&[defaults[0], defaults[1], ("tension_damage", "\"unilateral\"")]),
+            with(&[
+                defaults[0],
+                defaults[1],
+                ("tension_damage", "\"unilateral\""),
+            ]),
         ),
         (
             "elastic + average velocity (no rebar)",
@@ -119,12 +127,12 @@ fn main() {
             // 1e-5 over the run, a tenth of the cracking strain st/E = 1.5e-4.
             let set = particle_set(
                 sc.clone(),
-                vec![Part::new(lattice([0.0; 3], [side; 3], dx), "concrete").velocity(
-                    move |p| {
+                vec![
+                    Part::new(lattice([0.0; 3], [side; 3], dx), "concrete").velocity(move |p| {
                         let s = |x: f64| (std::f64::consts::PI * x / side).sin();
                         [0.05 * s(p[1]), -0.05 * s(p[2]), 0.05 * s(p[0])]
-                    },
-                )],
+                    }),
+                ],
             );
             (sc, set)
         })

@@ -127,7 +127,12 @@ fn uniaxial_strain_below_yield_and_cracking_is_the_rule_of_mixtures() {
 /// the steel, and stress work = stored + dissipated energy.
 #[test]
 fn beyond_yield_and_cracking_the_stress_is_the_sum_of_the_parts_and_energy_balances() {
-    let model = Model::default();
+    // The scalar reading (METHOD.md's), fixed here so that the thresholds below do not move
+    // with the default reading: it releases the lateral (Poisson) stresses too.
+    let model = Model {
+        tension_damage: rcsph_exchange::scene::TensionDamage::Scalar,
+        ..Model::default()
+    };
     let m = composite(&model);
     let alone = parts(&model);
     let mut h = vec![0.0; m.history_len()];

@@ -47,7 +47,7 @@ proptest! {
     #[test]
     fn concrete_stays_finite_and_inside_its_surfaces(incs in increments(), which in 0usize..4) {
         let model = [
-            Model::default(),
+            Model { tension_damage: TensionDamage::Scalar, ..Model::default() },
             Model { tension_damage: TensionDamage::Orthotropic, ..Model::default() },
             switches(false, false, TensionDamage::Off),
             switches(true, false, TensionDamage::Off),

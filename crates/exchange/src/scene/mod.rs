@@ -75,10 +75,11 @@ pub enum Symmetry {
 #[serde(rename_all = "snake_case")]
 pub enum TensionDamage {
     Off,
-    /// `phi_t = phi_x phi_y phi_z` scales the whole stress (METHOD.md default).
-    #[default]
+    /// `phi_t = phi_x phi_y phi_z` scales the whole stress (METHOD.md's default reading).
     Scalar,
-    /// Each principal tensile stress scaled by its own `phi_i^2`.
+    /// Each principal tensile stress scaled by its own `phi_i^2`; compression and shear kept
+    /// (the default here: docs/model.md 9.10).
+    #[default]
     Orthotropic,
     /// Cracks close under compression: the tensile principal values of the effective stress
     /// are scaled by `phi_t`, the compressive ones kept (docs/model.md 9).
@@ -127,7 +128,7 @@ impl Default for Model {
             symmetry: Symmetry::None,
             cap: true,
             compression_damage: true,
-            tension_damage: TensionDamage::Scalar,
+            tension_damage: TensionDamage::Orthotropic,
             average_velocity: true,
             psi: 0.3,
             erosion: false,

@@ -12,10 +12,10 @@
 //! `(eps_crc, 0)`, and the work to full separation is `st eps_crc / 2 = G_f / dx`.
 //! Directions are not tracked: `d` is kept by rank of the principal strain (largest first).
 //! Scalar reading: `sigma = prod_i (1 - d_i) sigma_bar` (so METHOD.md's `phi_i = 1 - d_i`).
-//! Orthotropic reading: in the principal frame of the total strain, `sigma = Phi sigma_bar Phi`
-//! with `Phi = diag(sqrt(1 - d_k))` across open cracks (tensile normal effective stress) and 1
-//! across closed ones, so a tensile normal stress loses `d_k`, a compressive one nothing, and the
-//! shear across a crack the product of the two factors.
+//! Orthotropic reading (METHOD.md's, literally): in the principal frame of the total strain,
+//! each normal effective stress that is tensile (an open crack) is scaled by its own
+//! `1 - d_k`; compressive normal stresses and every shear component are kept, so a crack loses
+//! its normal tensile stiffness only and still carries compression and shear across it.
 
 use crate::materials::StrainStep;
 use rcsph_exchange::tensor::{from_matrix, principal_frame, to_matrix, Sym6};
@@ -126,22 +126,16 @@ impl Tension {
                 if d.iter().all(|&v| v == 0.0) {
                     return *sigma_bar;
                 }
-                // In the principal frame of the strain, sigma' = Phi sigma_bar' Phi with
-                // Phi = diag(sqrt(1 - d_k)) across open cracks (tensile normal stress) and 1
-                // across closed ones: a tensile normal stress is scaled by 1 - d_k, a
-                // compressive one is kept, shear by the product of the two factors.
+                // In the principal frame of the strain (column c holds the c-th smallest
+                // principal strain, whose damage is d[2 - c]): a tensile normal stress is
+                // scaled by 1 - d, a compressive one kept, and the shear is kept (a crack keeps
+                // its shear transfer; scaling it too let the K2000 beam's cracked hinge carry
+                // no shear and collapse, docs/model.md 9.5).
                 let (_, v) = principal_frame(strain);
                 let mut m = v.transpose() * to_matrix(sigma_bar) * v;
-                let f: [f64; 3] = std::array::from_fn(|c| {
+                for c in 0..3 {
                     if m[(c, c)] > 0.0 {
-                        (1.0 - d[2 - c]).sqrt()
-                    } else {
-                        1.0
-                    }
-                });
-                for a in 0..3 {
-                    for b in 0..3 {
-                        m[(a, b)] *= f[a] * f[b];
+                        m[(c, c)] *= 1.0 - d[2 - c];
                     }
                 }
                 from_matrix(&(v * m * v.transpose()))
@@ -157,13 +151,14 @@ impl Tension {
                 if vals.iter().all(|&s| s <= 0.0) {
                     return *sigma_bar;
                 }
-                let scaled = nalgebra::Matrix3::from_diagonal(&nalgebra::Vector3::from_fn(|k, _| {
-                    if vals[k] > 0.0 {
-                        phi * vals[k]
-                    } else {
-                        vals[k]
-                    }
-                }));
+                let scaled =
+                    nalgebra::Matrix3::from_diagonal(&nalgebra::Vector3::from_fn(|k, _| {
+                        if vals[k] > 0.0 {
+                            phi * vals[k]
+                        } else {
+                            vals[k]
+                        }
+                    }));
                 from_matrix(&(v * scaled * v.transpose()))
             }
         }
@@ -202,8 +197,8 @@ mod tests {
     #[test]
     fn orthotropic_reading_spares_compression() {
         let t = Tension::new(20.5e9, 3.16e6, 50.0, Reading::Orthotropic);
-        // Crack across x (the largest principal strain): the tensile xx and the shear xz shrink,
-        // the compressive zz and the uncracked yy do not.
+        // Crack across x (the largest principal strain): the tensile xx shrinks; the
+        // compressive zz, the uncracked yy and the shear xz do not.
         let strain = [1e-3, 0.0, -1e-4, 0.0, 0.0, 0.0];
         let s = t.apply(&[0.5, 0.0, 0.0], &[2e6, 1e6, -10e6, 0.0, 0.0, 3e6], &strain);
         assert!(
@@ -211,7 +206,7 @@ mod tests {
             "{s:?}"
         );
         assert!((s[2] + 10e6).abs() < 1e-6, "{s:?}");
-        assert!((s[5] - 3e6 * 0.5f64.sqrt()).abs() < 1e-6, "{s:?}");
+        assert!((s[5] - 3e6).abs() < 1e-6, "{s:?}");
         let step = StrainStep {
             deps: [0.0; 6],
             spin: Matrix3::zeros(),
@@ -234,17 +229,27 @@ mod tests {
         // Principal stresses 2 MPa (x) and -10 MPa (z): only the tensile one scales, by
         // phi_t = (1 - 0.5)(1 - 0.2) = 0.4.
         let s = t.apply(&[0.5, 0.2, 0.0], &[2e6, 0.0, -10e6, 0.0, 0.0, 0.0], &strain);
-        assert!((s[0] - 0.8e6).abs() < 1e-6 && (s[2] + 10e6).abs() < 1e-6, "{s:?}");
+        assert!(
+            (s[0] - 0.8e6).abs() < 1e-6 && (s[2] + 10e6).abs() < 1e-6,
+            "{s:?}"
+        );
         // A fully cracked particle carries all of a compressive state and nothing in tension.
         let c = [-3e6, -1e6, -2e6, 0.5e6, 0.2e6, -0.3e6];
         let s = t.apply(&[1.0, 1.0, 1.0], &c, &strain);
         assert!(c.iter().zip(&s).all(|(a, b)| (a - b).abs() < 1e-6), "{s:?}");
-        let s = t.apply(&[1.0, 0.0, 0.0], &[1e6, 2e6, 3e6, 0.4e6, 0.0, 0.1e6], &strain);
+        let s = t.apply(
+            &[1.0, 0.0, 0.0],
+            &[1e6, 2e6, 3e6, 0.4e6, 0.0, 0.1e6],
+            &strain,
+        );
         assert!(s.iter().all(|v| v.abs() < 1e-6), "{s:?}");
         // A pure shear (principal +tau, -tau) keeps its compressive half: the result is the
         // uniaxial compression -tau along the compressive direction (1, -1)/sqrt2.
         let s = t.apply(&[1.0, 0.0, 0.0], &[0.0, 0.0, 0.0, 2e6, 0.0, 0.0], &strain);
         let want = [-1e6, -1e6, 0.0, 1e6, 0.0, 0.0];
-        assert!(want.iter().zip(&s).all(|(a, b)| (a - b).abs() < 1e-6), "{s:?}");
+        assert!(
+            want.iter().zip(&s).all(|(a, b)| (a - b).abs() < 1e-6),
+            "{s:?}"
+        );
     }
 }

@@ -375,5 +375,9 @@ fn tensile_damage_grows_only_at_the_tensile_strength() {
     m.update(&mut s, &mut h, &step(deps, strain));
     let t = m.tension.unwrap();
     let want = t.loss(1e-3, 0.01);
-    assert!(want > 0.2 && (h[dt] - want).abs() < 1e-12, "{:?} vs {want}", &h[dt..dt + 3]);
+    assert!(
+        want > 0.2 && (h[dt] - want).abs() < 1e-12,
+        "{:?} vs {want}",
+        &h[dt..dt + 3]
+    );
 }
