@@ -1,0 +1,58 @@
+# Issue 7: the speed-accuracy trade of the K2000-4.4 quick model (docs/tradeoffs.md).
+#
+#   make -C workflows/study resolution            dx sweep at eta 1.3, cfl 0.3
+#   make -C workflows/study eta cfl               eta and cfl sweeps at dx = 25 mm
+#   make -C workflows/study table                 out/table.md from every finished run
+#   make -C workflows/study resolution DXS="0.025 0.0125 0.01" -j2
+#
+# dx must divide the section (150 x 250 mm) and the length (2.4 m): 25, 16.67, 12.5, 10 mm do;
+# 20 and 15 mm would round the section up to 160 x 260 and 165 x 255 mm.
+#
+# Every case is the default model of ../k2000-4.4.toml (half model) run to END seconds, with
+# one thread per case so that `-j2` runs two cases side by side; interrupted cases continue from
+# their newest checkpoint (../solve-or-resume.sh). The table (table.sh) lists particles, steps,
+# wall time, particle-steps/s, peak and residual deflection, time to peak and the energy
+# error, and the error of each resolution run against the Richardson extrapolation of the
+# three finest.
+
+ROOT    := $(abspath ../..)
+BIN     ?= $(ROOT)/target/release
+SCENE   := $(ROOT)/workflows/k2000-4.4.toml
+OUT     ?= out
+END     ?= 0.055
+THREADS ?= 1
+DXS     ?= 0.025 0.0166666666666667 0.0125
+ETAS    ?= 1.2 1.5
+CFLS    ?= 0.1 0.5
+
+.PHONY: resolution eta cfl table tools
+.SECONDARY:
+.DELETE_ON_ERROR:
+
+tools:
+	cd $(ROOT) && cargo build --release --bins
+
+# $(call case,NAME,SETTINGS)
+define case
+$(OUT)/$(1)/particles.bin: $(SCENE) | tools
+	@mkdir -p $$(@D)
+	$(BIN)/rcsph-prep $$< -o $$@ --set numerics.end_time=$(END) --set output.frame_every=0.005 --set output.checkpoint_every=0.005 $(foreach s,$(2),--set $(s))
+$(OUT)/$(1)/run/summary.json: $(OUT)/$(1)/particles.bin
+	$(ROOT)/workflows/solve-or-resume.sh $(BIN)/rcsph-solve $$< $(OUT)/$(1)/run --threads $(THREADS) --quiet
+endef
+
+name = dx$(1)_eta$(2)_cfl$(3)
+RES_CASES := $(foreach d,$(DXS),$(call name,$(d),1.3,0.3))
+ETA_CASES := $(foreach e,$(ETAS),$(call name,0.025,$(e),0.3))
+CFL_CASES := $(foreach c,$(CFLS),$(call name,0.025,1.3,$(c)))
+$(foreach d,$(DXS),$(eval $(call case,$(call name,$(d),1.3,0.3),numerics.dx=$(d))))
+$(foreach e,$(ETAS),$(eval $(call case,$(call name,0.025,$(e),0.3),numerics.dx=0.025 numerics.eta=$(e))))
+$(foreach c,$(CFLS),$(eval $(call case,$(call name,0.025,1.3,$(c)),numerics.dx=0.025 numerics.cfl=$(c))))
+
+resolution: $(foreach c,$(RES_CASES),$(OUT)/$(c)/run/summary.json)
+eta: $(foreach c,$(ETA_CASES),$(OUT)/$(c)/run/summary.json)
+cfl: $(foreach c,$(CFL_CASES),$(OUT)/$(c)/run/summary.json)
+
+table:
+	./table.sh $(OUT) > $(OUT)/table.md
+	cat $(OUT)/table.md
