@@ -2,6 +2,7 @@
 #
 #   make -C workflows/study resolution            dx sweep at eta 1.3, cfl 0.3
 #   make -C workflows/study eta cfl               eta and cfl sweeps at dx = 25 mm
+#   make -C workflows/study noerosion             25 and 16.7 mm without erosion
 #   make -C workflows/study table                 out/table.md from every finished run
 #   make -C workflows/study resolution DXS="0.025 0.0125 0.01" -j2
 #
@@ -25,7 +26,7 @@ DXS     ?= 0.025 0.0166666666666667 0.0125
 ETAS    ?= 1.2 1.5
 CFLS    ?= 0.1 0.5
 
-.PHONY: resolution eta cfl table tools
+.PHONY: resolution eta cfl noerosion table tools
 .SECONDARY:
 .DELETE_ON_ERROR:
 
@@ -49,7 +50,13 @@ $(foreach d,$(DXS),$(eval $(call case,$(call name,$(d),1.3,0.3),numerics.dx=$(d)
 $(foreach e,$(ETAS),$(eval $(call case,$(call name,0.025,$(e),0.3),numerics.dx=0.025 numerics.eta=$(e))))
 $(foreach c,$(CFLS),$(eval $(call case,$(call name,0.025,1.3,$(c)),numerics.dx=0.025 numerics.cfl=$(c))))
 
+# The same resolutions without erosion (the paper's "DPPC + average velocity" variant).
+NOERO_DXS ?= 0.025 0.0166666666666667
+NOERO_CASES := $(foreach d,$(NOERO_DXS),$(call name,$(d),1.3,0.3)_noerosion)
+$(foreach d,$(NOERO_DXS),$(eval $(call case,$(call name,$(d),1.3,0.3)_noerosion,numerics.dx=$(d) model.erosion=false)))
+
 resolution: $(foreach c,$(RES_CASES),$(OUT)/$(c)/run/summary.json)
+noerosion: $(foreach c,$(NOERO_CASES),$(OUT)/$(c)/run/summary.json)
 eta: $(foreach c,$(ETA_CASES),$(OUT)/$(c)/run/summary.json)
 cfl: $(foreach c,$(CFL_CASES),$(OUT)/$(c)/run/summary.json)
 
