@@ -14,6 +14,7 @@
 mod common;
 
 use common::*;
+use rcsph_exchange::scene::{Model, TensionDamage};
 use rcsph_solve::run::Solver;
 use std::time::Instant;
 
@@ -44,59 +45,69 @@ tensile_strength = 3.16e6
 fracture_energy = 50.0
 "#;
 
-const ALL_OFF: &str = r#"
-cap = false
-compression_damage = false
-tension_damage = "off"
-average_velocity = false
-erosion = false
-"#;
+/// Every `[model]` switch off.
+fn all_off() -> Model {
+    Model {
+        cap: false,
+        compression_damage: false,
+        tension_damage: TensionDamage::Off,
+        average_velocity: false,
+        erosion: false,
+        ..Model::default()
+    }
+}
 
-/// (label, material, [model] lines): every switch off, then the named ones on.
-fn cases() -> Vec<(&'static str, &'static str, String)> {
-    let with = |on: &[(&str, &str)]| {
-        ALL_OFF
-            .lines()
-            .map(|line| {
-                let key = line.split('=').next().unwrap_or("").trim();
-                match on.iter().find(|(k, _)| *k == key) {
-                    Some((k, v)) => format!("{k} = {v}"),
-                    None => line.to_string(),
-                }
-            })
-            .collect::<Vec<_>>()
-            .join("\n")
-            + "\n"
+/// (label, material, model switches).
+fn cases() -> Vec<(&'static str, &'static str, Model)> {
+    let off = all_off();
+    let concrete = |tension_damage| Model {
+        cap: true,
+        compression_damage: true,
+        tension_damage,
+        ..off.clone()
     };
-    let defaults = [
-        ("cap", "true"),
-        ("compression_damage", "true"),
-        ("tension_damage", "\"scalar\""),
-    ];
     vec![
-        ("elastic, every switch off", ELASTIC, with(&[])),
-        ("dppc, every switch off (cone only)", DPPC, with(&[])),
-        ("dppc + cap", DPPC, with(&[("cap", "true")])),
+        ("elastic, every switch off", ELASTIC, off.clone()),
+        ("dppc, every switch off (cone only)", DPPC, off.clone()),
         (
-            "dppc + cap + both damages (defaults)",
+            "dppc + cap",
             DPPC,
-            with(&defaults),
+            Model {
+                cap: true,
+                ..off.clone()
+            },
         ),
         (
-            "dppc defaults, unilateral tension damage",
+            "dppc + cap + damages, orthotropic (default)",
             DPPC,
-            with(&[
-                defaults[0],
-                defaults[1],
-                ("tension_damage", "\"unilateral\""),
-            ]),
+            concrete(TensionDamage::Orthotropic),
+        ),
+        (
+            "dppc + cap + damages, scalar",
+            DPPC,
+            concrete(TensionDamage::Scalar),
+        ),
+        (
+            "dppc + cap + damages, unilateral",
+            DPPC,
+            concrete(TensionDamage::Unilateral),
         ),
         (
             "elastic + average velocity (no rebar)",
             ELASTIC,
-            with(&[("average_velocity", "true")]),
+            Model {
+                average_velocity: true,
+                ..off.clone()
+            },
         ),
-        ("elastic + erosion", ELASTIC, with(&[("erosion", "true")])),
+        (
+            "elastic + erosion",
+            ELASTIC,
+            Model {
+                erosion: true,
+                ..off
+            },
+        ),
     ]
 }
 
@@ -122,7 +133,8 @@ fn main() {
     let sets: Vec<_> = cases
         .iter()
         .map(|(_, mat, model)| {
-            let sc = scene(&format!("[model]\n{model}{NUMERICS}{mat}"));
+            let mut sc = scene(&format!("{NUMERICS}{mat}"));
+            sc.model = model.clone();
             // The smooth field of elastic_block.rs at a tenth of its speed: strains of order
             // 1e-5 over the run, a tenth of the cracking strain st/E = 1.5e-4.
             let set = particle_set(
