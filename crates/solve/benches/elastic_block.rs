@@ -28,14 +28,8 @@ poisson_ratio = 0.17
 "#;
 
 fn main() {
-    let edge: usize = std::env::var("RCSPH_BENCH_N")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(46);
-    let steps: u64 = std::env::var("RCSPH_BENCH_STEPS")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(20);
+    let edge: usize = env("RCSPH_BENCH_N", 46);
+    let steps: u64 = env("RCSPH_BENCH_STEPS", 20);
     let dx = 0.01;
     let side = edge as f64 * dx;
     let sc = scene(SCENE);

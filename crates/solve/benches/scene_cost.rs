@@ -7,17 +7,14 @@
 //! `cargo bench -p rcsph-solve --bench scene_cost` (env `RCSPH_BENCH_DX`, default 0.025;
 //! `RCSPH_BENCH_END`, simulated seconds, default 0.005; `RCSPH_BENCH_THREADS`, default 2).
 
+#[path = "../tests/common/mod.rs"]
+mod common;
+
+use common::{at, env};
 use rcsph_exchange::Scene;
 use rcsph_solve::run::Solver;
 use std::path::Path;
 use std::time::Instant;
-
-fn env<T: std::str::FromStr>(name: &str, default: T) -> T {
-    std::env::var(name)
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(default)
-}
 
 struct Run {
     particles: usize,
@@ -50,13 +47,6 @@ fn run(symmetry: &str, dx: f64, end: f64) -> Run {
         wall: t0.elapsed().as_secs_f64(),
         history,
     }
-}
-
-/// Linear interpolation of a history at `t`.
-fn at(h: &[(f64, f64)], t: f64) -> f64 {
-    let k = h.partition_point(|p| p.0 < t).clamp(1, h.len() - 1);
-    let (a, b) = (h[k - 1], h[k]);
-    a.1 + (b.1 - a.1) * (t - a.0) / (b.0 - a.0)
 }
 
 fn main() {

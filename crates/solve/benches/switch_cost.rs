@@ -111,18 +111,11 @@ fn cases() -> Vec<(&'static str, &'static str, Model)> {
     ]
 }
 
-fn env(name: &str, default: usize) -> usize {
-    std::env::var(name)
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(default)
-}
-
 fn main() {
-    let edge = env("RCSPH_BENCH_N", 30);
-    let steps = env("RCSPH_BENCH_STEPS", 30) as u64;
-    let threads = env("RCSPH_BENCH_THREADS", 2);
-    let repeat = env("RCSPH_BENCH_REPEAT", 3);
+    let edge: usize = env("RCSPH_BENCH_N", 30);
+    let steps: u64 = env("RCSPH_BENCH_STEPS", 30);
+    let threads: usize = env("RCSPH_BENCH_THREADS", 2);
+    let repeat: usize = env("RCSPH_BENCH_REPEAT", 3);
     let dx = 0.01;
     let side = edge as f64 * dx;
     let pool = rayon::ThreadPoolBuilder::new()

@@ -59,12 +59,6 @@ fn history(planes: &str, keep: impl Fn(&[f64; 3]) -> bool) -> (Vec<(f64, f64)>, 
     (h, n)
 }
 
-fn at(h: &[(f64, f64)], t: f64) -> f64 {
-    let k = h.partition_point(|p| p.0 < t).clamp(1, h.len() - 1);
-    let (a, b) = (h[k - 1], h[k]);
-    a.1 + (b.1 - a.1) * (t - a.0) / (b.0 - a.0)
-}
-
 #[test]
 fn full_half_and_quarter_agree() {
     let x0 = "[[symmetry_planes]]\naxis = \"x\"\n";

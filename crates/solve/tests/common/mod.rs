@@ -122,3 +122,19 @@ pub fn particle_set(scene: Scene, parts: Vec<Part>) -> ParticleSet {
 pub fn solver_bin() -> &'static str {
     env!("CARGO_BIN_EXE_rcsph-solve")
 }
+
+/// Linear interpolation of a `(time, value)` history at `t` (clamped to its first and last
+/// intervals).
+pub fn at(h: &[(f64, f64)], t: f64) -> f64 {
+    let k = h.partition_point(|p| p.0 < t).clamp(1, h.len() - 1);
+    let (a, b) = (h[k - 1], h[k]);
+    a.1 + (b.1 - a.1) * (t - a.0) / (b.0 - a.0)
+}
+
+/// A benchmark setting from the environment variable `name`, else `default`.
+pub fn env<T: std::str::FromStr>(name: &str, default: T) -> T {
+    std::env::var(name)
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(default)
+}
