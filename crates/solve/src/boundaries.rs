@@ -186,6 +186,13 @@ impl Mirrors {
             v[n + g] = reflect_sym(&v[s as usize], self.axes[g]);
         }
     }
+
+    /// Row-major 3x3 matrices of the ghosts, reflected from their sources (`R P R`).
+    pub fn refresh_mat(&self, v: &mut [[f64; 9]], n: usize) {
+        for (g, &s) in self.source.iter().enumerate() {
+            v[n + g] = crate::equations::kernel_correction::reflect(&v[s as usize], self.axes[g]);
+        }
+    }
 }
 
 /// Prescribed velocity of a particle: its clamp's, if it has one.

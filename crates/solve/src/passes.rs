@@ -11,8 +11,8 @@
 //! costs nothing in the loop.
 
 use crate::equations::{
-    artificial_stress, average_velocity, continuity, dot, momentum, sub, velocity_gradient,
-    viscosity,
+    artificial_stress, average_velocity, continuity, dot, kernel_correction, momentum, sub,
+    velocity_gradient, viscosity,
 };
 use crate::kernel;
 use crate::neighbours::Neighbours;
@@ -35,6 +35,8 @@ pub struct Ext<'a> {
     pub sr2: &'a [Sym6],
     /// Artificial-stress tensors `R` (empty when off).
     pub rs: &'a [Sym6],
+    /// `sigma B / rho^2` of the corrected gradient (pass 2; empty when the correction is off).
+    pub pr2: &'a [[f64; 9]],
 }
 
 /// Outputs of pass 1 for the real particles.
@@ -44,6 +46,8 @@ pub struct Rates<'a> {
     pub xsph: &'a mut [[f64; 3]],
     /// Neighbours inside the support.
     pub count: &'a mut [u32],
+    /// The gradient correction `B` (empty when off); `lgrad` is then corrected with it.
+    pub corr: &'a mut [[f64; 9]],
 }
 
 const MIN_LEN: usize = 64;
@@ -98,17 +102,21 @@ fn pair(e: &Ext, pa: &[f64; 3], ha: f64, b: usize, with_w: bool) -> Option<Pair>
     })
 }
 
-/// Pass 1. `xsph = Some((psi, tags))` switches the average velocity on for rebar particles. The
-/// pairs inside the support go to `pairs` (their number to `out.count`) for pass 2.
+/// Pass 1. `xsph = Some((psi, tags))` switches the average velocity on for rebar particles; a
+/// non-empty `out.corr` the corrected gradient. The pairs inside the support go to `pairs`
+/// (their number to `out.count`) for pass 2.
 pub fn rates(nb: &Neighbours, e: &Ext, out: Rates, xsph: Option<(f64, &[Tag])>, pairs: &mut Pairs) {
     pairs.prepare(out.count.len(), nb.stride());
-    match xsph {
-        Some((psi, tags)) => rates_impl::<true>(nb, e, out, psi, tags, pairs),
-        None => rates_impl::<false>(nb, e, out, 0.0, &[], pairs),
+    let corr = !out.corr.is_empty();
+    match (xsph, corr) {
+        (Some((psi, tags)), false) => rates_impl::<true, false>(nb, e, out, psi, tags, pairs),
+        (None, false) => rates_impl::<false, false>(nb, e, out, 0.0, &[], pairs),
+        (Some((psi, tags)), true) => rates_impl::<true, true>(nb, e, out, psi, tags, pairs),
+        (None, true) => rates_impl::<false, true>(nb, e, out, 0.0, &[], pairs),
     }
 }
 
-fn rates_impl<const XSPH: bool>(
+fn rates_impl<const XSPH: bool, const CORR: bool>(
     nb: &Neighbours,
     e: &Ext,
     out: Rates,
@@ -117,6 +125,14 @@ fn rates_impl<const XSPH: bool>(
     pairs: &mut Pairs,
 ) {
     let stride = pairs.stride;
+    // Without the correction the zip reads a dummy slot per particle; it is never written.
+    let mut no_corr = Vec::new();
+    let corr: &mut [[f64; 9]] = if CORR {
+        out.corr
+    } else {
+        no_corr.resize(out.count.len(), [0.0; 9]);
+        &mut no_corr
+    };
     out.drho
         .par_iter_mut()
         .zip(out.lgrad.par_iter_mut())
@@ -124,13 +140,15 @@ fn rates_impl<const XSPH: bool>(
         .zip(out.count.par_iter_mut())
         .zip(pairs.j.par_chunks_mut(stride))
         .zip(pairs.f.par_chunks_mut(stride))
+        .zip(corr.par_iter_mut())
         .enumerate()
         .with_min_len(MIN_LEN)
-        .for_each(|(i, (((((drho, l), xs), count), pj), pf))| {
+        .for_each(|(i, ((((((drho, l), xs), count), pj), pf), b))| {
             let (pi, vi, hi) = (e.pos[i], e.vel[i], e.h[i]);
             let smooth = XSPH && tags[i].is_rebar();
             let mut d = 0.0;
             let mut lg = [0.0; 9];
+            let mut mm = [0.0; 9];
             let mut s = [0.0; 3];
             let mut k = 0u32;
             for &j in nb.of(i) {
@@ -148,6 +166,11 @@ fn rates_impl<const XSPH: bool>(
                 // Weight m_b, divided by rho_a below: the work conjugate of the momentum
                 // equation (docs/model.md section 12), not METHOD.md's m_b/rho_b.
                 velocity_gradient::accumulate(&mut lg, mj, &v, &grad);
+                if CORR {
+                    // The moment matrix is the same sum with x_ab for v_ab.
+                    let x = sub(&pi, &e.pos[j]);
+                    velocity_gradient::accumulate(&mut mm, mj, &x, &grad);
+                }
                 if smooth {
                     let t = average_velocity::term(vol, &v, w);
                     for k in 0..3 {
@@ -159,6 +182,10 @@ fn rates_impl<const XSPH: bool>(
             *count = k;
             let inv_rho = 1.0 / e.rho[i];
             *l = lg.map(|x| x * inv_rho);
+            if CORR {
+                *b = kernel_correction::correction(&mm.map(|x| x * inv_rho));
+                *l = kernel_correction::mul(l, b);
+            }
             *xs = if smooth {
                 [psi * s[0], psi * s[1], psi * s[2]]
             } else {
@@ -188,14 +215,17 @@ pub fn accelerations(
     acc: &mut [[f64; 3]],
     visc: &mut [[f64; 2]],
 ) {
-    match m.artificial_stress {
-        Some((w_dx, n)) => acc_impl::<true>(pairs, count, e, m, w_dx, n, acc, visc),
-        None => acc_impl::<false>(pairs, count, e, m, 1.0, 0.0, acc, visc),
+    let corr = !e.pr2.is_empty();
+    match (m.artificial_stress, corr) {
+        (Some((w_dx, n)), false) => acc_impl::<true, false>(pairs, count, e, m, w_dx, n, acc, visc),
+        (None, false) => acc_impl::<false, false>(pairs, count, e, m, 1.0, 0.0, acc, visc),
+        (Some((w_dx, n)), true) => acc_impl::<true, true>(pairs, count, e, m, w_dx, n, acc, visc),
+        (None, true) => acc_impl::<false, true>(pairs, count, e, m, 1.0, 0.0, acc, visc),
     }
 }
 
 #[allow(clippy::too_many_arguments)]
-fn acc_impl<const AS: bool>(
+fn acc_impl<const AS: bool, const CORR: bool>(
     pairs: &Pairs,
     count: &[u32],
     e: &Ext,
@@ -233,6 +263,7 @@ fn acc_impl<const AS: bool>(
                     si[4] + sj[4],
                     si[5] + sj[5],
                 ];
+                let mut dr = [0.0; 3];
                 if AS {
                     let fac = artificial_stress::pair_factor(w, w_dx, n_exp);
                     let (ri, rj) = (&e.rs[i], &e.rs[j]);
@@ -241,7 +272,7 @@ fn acc_impl<const AS: bool>(
                         r[k] = fac * (ri[k] + rj[k]);
                         s[k] += r[k];
                     }
-                    let dr = momentum::acceleration(e.mass[j], &r, 0.0, &grad);
+                    dr = momentum::acceleration(e.mass[j], &r, 0.0, &grad);
                     for k in 0..3 {
                         a_r[k] += dr[k];
                     }
@@ -257,7 +288,18 @@ fn acc_impl<const AS: bool>(
                     0.5 * (rhoi + e.rho[j]),
                 );
                 let mj = e.mass[j];
-                let da = momentum::acceleration(mj, &s, p, &grad);
+                let da = if CORR {
+                    // The stresses through the corrected gradient; viscosity and artificial
+                    // stress keep the plain one (the viscous term stays dissipative pair by pair).
+                    let mut da =
+                        kernel_correction::acceleration(mj, &e.pr2[i], &e.pr2[j], p, &grad);
+                    for k in 0..3 {
+                        da[k] += dr[k];
+                    }
+                    da
+                } else {
+                    momentum::acceleration(mj, &s, p, &grad)
+                };
                 for k in 0..3 {
                     a[k] += da[k];
                 }

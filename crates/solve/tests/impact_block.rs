@@ -1,6 +1,6 @@
 //! Rigid flat impactor on an elastic block, no viscosity, no gravity (issue 3 verification):
 //! total energy is conserved within 1% and the impactor's momentum loss is the block's gain to
-//! round-off.
+//! round-off; with the plain kernel gradient and with the corrected one (docs/model.md 15).
 
 mod common;
 use common::*;
@@ -30,7 +30,20 @@ position = [0.0, 0.0, 0.05]
 
 #[test]
 fn energy_and_momentum_exchange() {
-    let scene = scene(SCENE);
+    exchange(false);
+}
+
+#[test]
+fn energy_and_momentum_exchange_with_the_corrected_gradient() {
+    exchange(true);
+}
+
+fn exchange(corrected: bool) {
+    let text = SCENE.replace(
+        "[numerics]\n",
+        &format!("[numerics]\nkernel_correction = {corrected}\n"),
+    );
+    let scene = scene(&text);
     let set = particle_set(
         scene.clone(),
         vec![Part::new(
@@ -58,7 +71,7 @@ fn energy_and_momentum_exchange() {
         assert!(r.momentum[0].abs() < 1e-12 * p0.abs() && r.momentum[1].abs() < 1e-12 * p0.abs());
     }
     let r = s.row();
-    eprintln!("steps {}, max energy error {max_err:e}, impactor v {} m/s, block p_z {}, peak force {max_force} N", r.step, r.impactor_vel, r.momentum[2]);
+    eprintln!("corrected {corrected}: steps {}, max energy error {max_err:e}, impactor v {} m/s, block p_z {}, peak force {max_force} N", r.step, r.impactor_vel, r.momentum[2]);
     assert!(
         max_force > 0.0 && r.momentum[2] < -1.0,
         "the impactor pushed the block"

@@ -2,10 +2,12 @@
 //! two y symmetry planes), clamped over 0.05 m behind its root, started with the first-mode
 //! velocity profile at V_f = 0.01. Linear theory: T = 0.2541 s.
 //!
-//! Known wrong (docs/verification.md): the issue asks for 5% at H/dx = 10, but the measured
-//! period grows with resolution (H/dx = 5: +1.3%; 7: +13%; 10: +39% without and +17% with the
-//! artificial stress), a softening that viscosity and the artificial stress only reduce. The CI
-//! test therefore pins the H/dx = 5 result and the ignored study reports the rest.
+//! With METHOD.md's plain kernel gradient the period does not converge (docs/verification.md):
+//! H/dx = 5 is within 1.3% of theory, but 10 is 15% long even in the linear regime, because the
+//! plain gradient misses a third of the strain rate of the surface layers, which carry the
+//! bending. With the corrected gradient (`numerics.kernel_correction`, docs/model.md section 15)
+//! it converges at about second order, to within 3.7% at H/dx = 14. The CI tests pin the plain
+//! H/dx = 5 result and the corrected convergence from 5 to 10; the ignored study reports the rest.
 
 mod common;
 use common::*;
@@ -15,13 +17,14 @@ const L: f64 = 0.2;
 const H: f64 = 0.02;
 const T_THEORY: f64 = 0.2541;
 
-fn scene_text(dx: f64, artificial: bool) -> String {
+fn scene_text(dx: f64, artificial: bool, corrected: bool) -> String {
     format!(
         r#"
 [model]
 average_velocity = false
 artificial_stress = {artificial}
 [numerics]
+kernel_correction = {corrected}
 dx = {dx}
 end_time = 1.0
 gravity = [0.0, 0.0, 0.0]
@@ -63,8 +66,8 @@ fn mode_velocity(x: f64, vf: f64) -> f64 {
 
 /// Period from the tip history: 4x the first zero of the tip velocity (a quarter period) and, when
 /// `half` is set, 2x the return of the tip displacement to zero (half a period).
-fn period(dx: f64, artificial: bool, half: bool, vf: f64) -> (f64, Option<f64>) {
-    let sc = scene(&scene_text(dx, artificial));
+fn period(dx: f64, artificial: bool, corrected: bool, half: bool, vf: f64) -> (f64, Option<f64>) {
+    let sc = scene(&scene_text(dx, artificial, corrected));
     // Whole lattice cells from the clamp to the tip, so that the free length is exactly L.
     let clamp = (0.05 / dx - 1e-9).ceil() * dx;
     let pts = lattice([-clamp, 0.0, -0.5 * H], [L, 3.0 * dx, 0.5 * H], dx);
@@ -107,7 +110,7 @@ fn period(dx: f64, artificial: bool, half: bool, vf: f64) -> (f64, Option<f64>) 
 
 #[test]
 fn period_at_h_over_dx_5() {
-    let (t, _) = period(H / 5.0, false, false, 0.01);
+    let (t, _) = period(H / 5.0, false, false, false, 0.01);
     eprintln!(
         "B1 H/dx = 5: T (4 x quarter period) = {t:.4} s, theory {T_THEORY} s, ratio {:.4}",
         t / T_THEORY
@@ -115,13 +118,31 @@ fn period_at_h_over_dx_5() {
     assert!((t / T_THEORY - 1.0).abs() < 0.05, "T = {t}");
 }
 
+/// The corrected gradient in the linear regime (V_f = 1e-5): the error falls from H/dx = 5 to 10
+/// at an observed order above 1.5 (about 1.8 measured; a consistent first-order-exact gradient
+/// gives second order), and H/dx = 10 is within 7% (6.1% measured, against the issue's 5%).
 #[test]
-#[ignore = "resolution study for docs/verification.md (H/dx = 10 misses the 5% target); ~5 min"]
+fn corrected_period_converges() {
+    let (t5, _) = period(H / 5.0, false, true, false, 1e-5);
+    let (t10, _) = period(H / 10.0, false, true, false, 1e-5);
+    let (e5, e10) = (t5 / T_THEORY - 1.0, t10 / T_THEORY - 1.0);
+    let order = (e5 / e10).log2();
+    eprintln!(
+        "B1 corrected, V_f = 1e-5: T/T_theory = {:.4} at H/dx = 5, {:.4} at 10; order {order:.2}",
+        t5 / T_THEORY,
+        t10 / T_THEORY
+    );
+    assert!(e5 > 0.0 && e10 > 0.0 && order > 1.5, "errors {e5}, {e10}");
+    assert!(e10 < 0.07, "T = {t10}");
+}
+
+#[test]
+#[ignore = "resolution study for docs/verification.md (H/dx = 10 misses the 5% target); ~12 min"]
 fn period_convergence() {
     // H/dx = 20 would take about half an hour on the 2-core CI machine; not run.
     for n in [5.0, 7.0, 10.0] {
         for artificial in [false, true] {
-            let (tq, _) = period(H / n, artificial, false, 0.01);
+            let (tq, _) = period(H / n, artificial, false, false, 0.01);
             eprintln!(
                 "B1 H/dx = {n}, artificial stress {artificial}: T = {tq:.4} s ({:.4} of theory)",
                 tq / T_THEORY
@@ -130,9 +151,25 @@ fn period_convergence() {
     }
     // The linear regime: a thousandth of the amplitude, where no tensile instability can grow.
     for n in [5.0, 7.0, 10.0, 14.0] {
-        let (tq, _) = period(H / n, false, false, 1e-5);
+        let (tq, _) = period(H / n, false, false, false, 1e-5);
         eprintln!(
             "B1 H/dx = {n}, V_f = 1e-5: T = {tq:.4} s ({:.4} of theory)",
+            tq / T_THEORY
+        );
+    }
+    // The corrected gradient, linear regime and the issue's amplitude.
+    for n in [5.0, 10.0, 14.0] {
+        let (tq, _) = period(H / n, false, true, false, 1e-5);
+        eprintln!(
+            "B1 H/dx = {n}, corrected, V_f = 1e-5: T = {tq:.4} s ({:.4} of theory)",
+            tq / T_THEORY
+        );
+    }
+    for artificial in [false, true] {
+        let (tq, _) = period(H / 10.0, artificial, true, false, 0.01);
+        eprintln!(
+            "B1 H/dx = 10, corrected, artificial stress {artificial}, V_f = 0.01: T = {tq:.4} s \
+             ({:.4} of theory)",
             tq / T_THEORY
         );
     }

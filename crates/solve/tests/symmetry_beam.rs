@@ -1,17 +1,19 @@
 //! An elastic beam on two roller supports struck at mid-span: the full model, the half model
 //! (plane x = 0) and the quarter model (planes x = 0 and y = 0) give the same mid-span history
-//! within 1% of its peak (issue 3 verification).
+//! within 1% of its peak (issue 3 verification), with the plain kernel gradient and with the
+//! corrected one, whose matrices the mirror ghosts reflect (docs/model.md section 15).
 
 mod common;
 use common::*;
 use rcsph_solve::run::Solver;
 
-fn beam_scene(planes: &str) -> String {
+fn beam_scene(planes: &str, corrected: bool) -> String {
     format!(
         r#"
 [model]
 average_velocity = false
 [numerics]
+kernel_correction = {corrected}
 dx = 0.01
 end_time = 1.2e-3
 [materials.concrete]
@@ -42,8 +44,12 @@ radius = 0.01
     )
 }
 
-fn history(planes: &str, keep: impl Fn(&[f64; 3]) -> bool) -> (Vec<(f64, f64)>, usize) {
-    let sc = scene(&beam_scene(planes));
+fn history(
+    planes: &str,
+    corrected: bool,
+    keep: impl Fn(&[f64; 3]) -> bool,
+) -> (Vec<(f64, f64)>, usize) {
+    let sc = scene(&beam_scene(planes, corrected));
     let pts: Vec<[f64; 3]> = lattice([-0.3, -0.03, 0.0], [0.3, 0.03, 0.06], 0.01)
         .into_iter()
         .filter(|p| keep(p))
@@ -61,11 +67,22 @@ fn history(planes: &str, keep: impl Fn(&[f64; 3]) -> bool) -> (Vec<(f64, f64)>, 
 
 #[test]
 fn full_half_and_quarter_agree() {
+    agree(false);
+}
+
+#[test]
+fn full_half_and_quarter_agree_with_the_corrected_gradient() {
+    agree(true);
+}
+
+fn agree(corrected: bool) {
     let x0 = "[[symmetry_planes]]\naxis = \"x\"\n";
     let y0 = "[[symmetry_planes]]\naxis = \"y\"\n";
-    let (full, nf) = history("", |_| true);
-    let (half, nh) = history(x0, |p| p[0] >= 0.0);
-    let (quarter, nq) = history(&format!("{x0}{y0}"), |p| p[0] >= 0.0 && p[1] >= 0.0);
+    let (full, nf) = history("", corrected, |_| true);
+    let (half, nh) = history(x0, corrected, |p| p[0] >= 0.0);
+    let (quarter, nq) = history(&format!("{x0}{y0}"), corrected, |p| {
+        p[0] >= 0.0 && p[1] >= 0.0
+    });
     assert_eq!((nf, nh * 2, nq * 4), (nf, nf, nf));
     let peak = full.iter().map(|p| p.1).fold(0.0, f64::max);
     assert!(peak > 1e-5, "the beam deflects ({peak} m)");
@@ -78,7 +95,7 @@ fn full_half_and_quarter_agree() {
         worst[1] = worst[1].max((at(&quarter, t) - d).abs());
     }
     eprintln!(
-        "peak {peak:e} m; max |half - full| = {:e}, |quarter - full| = {:e}",
+        "corrected {corrected}: peak {peak:e} m; max |half - full| = {:e}, |quarter - full| = {:e}",
         worst[0], worst[1]
     );
     assert!(

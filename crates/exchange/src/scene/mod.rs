@@ -191,6 +191,10 @@ pub struct Numerics {
     /// Contact stiffness factor kappa (METHOD.md section 7).
     #[serde(default = "d_one")]
     pub contact_kappa: f64,
+    /// Corrected kernel gradient in the strain rate and the stress forces (not in METHOD.md;
+    /// docs/model.md section 15).
+    #[serde(default)]
+    pub kernel_correction: bool,
 }
 
 // ---------------------------------------------------------------- [output]

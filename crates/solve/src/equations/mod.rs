@@ -7,6 +7,7 @@
 pub mod artificial_stress;
 pub mod average_velocity;
 pub mod continuity;
+pub mod kernel_correction;
 pub mod momentum;
 pub mod velocity_gradient;
 pub mod viscosity;

@@ -54,6 +54,7 @@ impl Solver {
         ws.lgrad.resize(n, [0.0; 9]);
         ws.sr2.resize(n_ext, [0.0; 6]);
         let artificial = model.artificial_stress;
+        let corrected = self.scene.numerics.kernel_correction;
         if artificial {
             ws.rs.resize(n_ext, [0.0; 6]);
         }
@@ -68,13 +69,16 @@ impl Solver {
                 c: &ws.c,
                 sr2: &[],
                 rs: &[],
+                pr2: &[],
             };
             ws.count.resize(n, 0);
+            ws.corr.resize(if corrected { n } else { 0 }, [0.0; 9]);
             let out = Rates {
                 drho: &mut ws.drho,
                 lgrad: &mut ws.lgrad,
                 xsph: &mut st.xsph,
                 count: &mut ws.count,
+                corr: &mut ws.corr,
             };
             passes::rates(
                 &self.nb,
@@ -170,6 +174,16 @@ impl Solver {
         if artificial {
             self.mirrors.refresh_sym(&mut ws.rs, n);
         }
+        if corrected {
+            ws.pr2.resize(n_ext, [0.0; 9]);
+            let (sr2, corr) = (&ws.sr2, &ws.corr);
+            ws.pr2[..n]
+                .par_iter_mut()
+                .enumerate()
+                .with_min_len(256)
+                .for_each(|(i, p)| *p = kernel_correction::stress_factor(&sr2[i], &corr[i]));
+            self.mirrors.refresh_mat(&mut ws.pr2, n);
+        }
 
         // Pass 2: forces.
         ws.visc.resize(n, [0.0; 2]);
@@ -184,6 +198,7 @@ impl Solver {
                 c: &ws.c,
                 sr2: &ws.sr2,
                 rs: &ws.rs,
+                pr2: if corrected { &ws.pr2 } else { &[] },
             };
             let fm = ForceModel {
                 alpha: self.scene.numerics.viscosity_alpha,

@@ -24,7 +24,7 @@ pub use overrides::apply_overrides;
 use crate::boundaries::Mirrors;
 use crate::contact::{self, Impactor, ParticleContact};
 use crate::energy::{self, Energy};
-use crate::equations::{momentum, velocity_gradient};
+use crate::equations::{kernel_correction, momentum, velocity_gradient};
 use crate::integrator;
 use crate::io::checkpoint::{self, Checkpoint};
 use crate::io::history::{History, Row};
@@ -145,6 +145,9 @@ struct Workspace {
     c: Vec<f64>,
     sr2: Vec<Sym6>,
     rs: Vec<Sym6>,
+    /// Gradient corrections `B` and `sigma B / rho^2` (only with `numerics.kernel_correction`).
+    corr: Vec<[f64; 9]>,
+    pr2: Vec<[f64; 9]>,
     drho: Vec<f64>,
     lgrad: Vec<[f64; 9]>,
     /// Neighbours inside the support, per particle (pass 1).
