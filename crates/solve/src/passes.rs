@@ -46,7 +46,9 @@ pub struct Rates<'a> {
     pub xsph: &'a mut [[f64; 3]],
     /// Neighbours inside the support.
     pub count: &'a mut [u32],
-    /// The gradient correction `B` (empty when off); `lgrad` is then corrected with it.
+    /// The gradient correction `B`, one per real particle, written only when the correction is on
+    /// (`lgrad` is then corrected with it). Kept allocated when off, so that the pass allocates
+    /// nothing per step.
     pub corr: &'a mut [[f64; 9]],
 }
 
@@ -102,13 +104,19 @@ fn pair(e: &Ext, pa: &[f64; 3], ha: f64, b: usize, with_w: bool) -> Option<Pair>
     })
 }
 
-/// Pass 1. `xsph = Some((psi, tags))` switches the average velocity on for rebar particles; a
-/// non-empty `out.corr` the corrected gradient. The pairs inside the support go to `pairs`
-/// (their number to `out.count`) for pass 2.
-pub fn rates(nb: &Neighbours, e: &Ext, out: Rates, xsph: Option<(f64, &[Tag])>, pairs: &mut Pairs) {
+/// Pass 1. `xsph = Some((psi, tags))` switches the average velocity on for rebar particles;
+/// `correct` the corrected gradient. The pairs inside the support go to `pairs` (their number to
+/// `out.count`) for pass 2.
+pub fn rates(
+    nb: &Neighbours,
+    e: &Ext,
+    out: Rates,
+    xsph: Option<(f64, &[Tag])>,
+    correct: bool,
+    pairs: &mut Pairs,
+) {
     pairs.prepare(out.count.len(), nb.stride());
-    let corr = !out.corr.is_empty();
-    match (xsph, corr) {
+    match (xsph, correct) {
         (Some((psi, tags)), false) => rates_impl::<true, false>(nb, e, out, psi, tags, pairs),
         (None, false) => rates_impl::<false, false>(nb, e, out, 0.0, &[], pairs),
         (Some((psi, tags)), true) => rates_impl::<true, true>(nb, e, out, psi, tags, pairs),
@@ -125,14 +133,6 @@ fn rates_impl<const XSPH: bool, const CORR: bool>(
     pairs: &mut Pairs,
 ) {
     let stride = pairs.stride;
-    // Without the correction the zip reads a dummy slot per particle; it is never written.
-    let mut no_corr = Vec::new();
-    let corr: &mut [[f64; 9]] = if CORR {
-        out.corr
-    } else {
-        no_corr.resize(out.count.len(), [0.0; 9]);
-        &mut no_corr
-    };
     out.drho
         .par_iter_mut()
         .zip(out.lgrad.par_iter_mut())
@@ -140,7 +140,7 @@ fn rates_impl<const XSPH: bool, const CORR: bool>(
         .zip(out.count.par_iter_mut())
         .zip(pairs.j.par_chunks_mut(stride))
         .zip(pairs.f.par_chunks_mut(stride))
-        .zip(corr.par_iter_mut())
+        .zip(out.corr.par_iter_mut())
         .enumerate()
         .with_min_len(MIN_LEN)
         .for_each(|(i, ((((((drho, l), xs), count), pj), pf), b))| {

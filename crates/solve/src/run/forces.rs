@@ -72,7 +72,7 @@ impl Solver {
                 pr2: &[],
             };
             ws.count.resize(n, 0);
-            ws.corr.resize(if corrected { n } else { 0 }, [0.0; 9]);
+            ws.corr.resize(n, [0.0; 9]);
             let out = Rates {
                 drho: &mut ws.drho,
                 lgrad: &mut ws.lgrad,
@@ -85,6 +85,7 @@ impl Solver {
                 &e,
                 out,
                 model.average_velocity.then_some((model.psi, &st.tag[..])),
+                corrected,
                 &mut ws.pairs,
             );
         }
