@@ -1,5 +1,6 @@
 //! Erosion (METHOD.md section 6): an eroded particle keeps its mass and momentum, carries no
-//! stress, has its smoothing length halved, and still takes part in contact.
+//! stress, has its smoothing length halved, keeps the density it eroded with (docs/model.md 16),
+//! and still takes part in contact.
 
 mod common;
 use common::*;
@@ -44,8 +45,18 @@ fn eroded_particles_keep_mass_and_momentum_and_lose_stress() {
     let mut s = Solver::new(&set, sc).unwrap();
     let p0 = s.row().impactor_momentum_z;
     let h0 = s.state.h[0];
+    // The density each particle had when it eroded, which it keeps from then on.
+    let mut frozen: Vec<Option<f64>> = vec![None; s.state.len()];
     while s.clock.time < 1e-4 {
         s.step();
+        for (i, f) in frozen.iter_mut().enumerate() {
+            let rho = s.state.rho[i];
+            match *f {
+                Some(r) => assert_eq!(rho, r, "eroded particle {i} changed its density"),
+                None if s.state.flags[i] & flag::ERODED != 0 => *f = Some(rho),
+                None => {}
+            }
+        }
         let r = s.row();
         let total = r.momentum[2] + r.impactor_momentum_z;
         assert!(

@@ -124,7 +124,13 @@ impl Solver {
                         *work = 0.0;
                         *diss = 0.0;
                         if dt > 0.0 {
-                            *rho += dt * drho[i];
+                            // An eroded particle keeps the density it had when it eroded: it
+                            // carries no stress, and integrated explicitly the continuity
+                            // equation of a flying piece of debris can pass through zero
+                            // (docs/model.md section 16).
+                            if *flags & flag::ERODED == 0 {
+                                *rho += dt * drho[i];
+                            }
                             let (deps, spin) = velocity_gradient::split(&lgrad[i], dt);
                             for k in 0..6 {
                                 strain[k] += deps[k];
