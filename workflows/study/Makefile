@@ -5,6 +5,7 @@
 #   make -C workflows/study noerosion             25 and 16.7 mm without erosion
 #   make -C workflows/study quarter               25 mm as a quarter model (the quick look)
 #   make -C workflows/study impactor              rigid flat impactor against a steel one of particles
+#   make -C workflows/study corrected             25 and 16.7 mm with the corrected kernel gradient
 #   make -C workflows/study table                 out/table.md from every finished run
 #   make -C workflows/study figures               history overlays, out/*.png, copied to docs/figures/study_*
 #   make -C workflows/study resolution DXS="0.025 0.0125 0.01" -j2
@@ -29,7 +30,7 @@ DXS     ?= 0.025 0.0166666666666667 0.0125
 ETAS    ?= 1.2 1.5
 CFLS    ?= 0.1 0.5
 
-.PHONY: resolution eta cfl noerosion quarter impactor table figures tools
+.PHONY: resolution eta cfl noerosion quarter impactor corrected table figures tools
 .SECONDARY:
 .DELETE_ON_ERROR:
 
@@ -57,6 +58,11 @@ $(foreach c,$(CFLS),$(eval $(call case,$(call name,0.025,1.3,$(c)),numerics.dx=0
 NOERO_DXS ?= 0.025 0.0166666666666667
 NOERO_CASES := $(foreach d,$(NOERO_DXS),$(call name,$(d),1.3,0.3)_noerosion)
 $(foreach d,$(NOERO_DXS),$(eval $(call case,$(call name,$(d),1.3,0.3)_noerosion,numerics.dx=$(d) model.erosion=false)))
+
+# The corrected kernel gradient (numerics.kernel_correction, docs/model.md 15).
+CORR_DXS ?= 0.025 0.0166666666666667
+CORR_CASES := $(foreach d,$(CORR_DXS),$(call name,$(d),1.3,0.3)_corrected)
+$(foreach d,$(CORR_DXS),$(eval $(call case,$(call name,$(d),1.3,0.3)_corrected,numerics.dx=$(d) numerics.kernel_correction=true)))
 
 # The quarter model (dx must give an even number of particles across the 150 mm width: 25, 12.5 mm).
 QUARTER_DXS ?= 0.025
@@ -90,6 +96,7 @@ eta: $(foreach c,$(ETA_CASES),$(OUT)/$(c)/run/summary.json)
 cfl: $(foreach c,$(CFL_CASES),$(OUT)/$(c)/run/summary.json)
 
 quarter: $(foreach c,$(QUARTER_CASES),$(OUT)/$(c)/run/summary.json)
+corrected: $(foreach c,$(CORR_CASES),$(OUT)/$(c)/run/summary.json)
 
 table:
 	./table.sh $(OUT) > $(OUT)/table.md
@@ -105,5 +112,6 @@ figures: | tools
 	$(BIN)/rcsph-post compare -o $(OUT)/cfl.png $(BASE) $(wildcard $(OUT)/dx0.025_eta1.3_cfl0.[15]/run)
 	$(BIN)/rcsph-post compare -o $(OUT)/variants.png $(BASE) $(wildcard $(OUT)/*_noerosion/run $(OUT)/*_quarter/run)
 	$(BIN)/rcsph-post compare -o $(OUT)/impactor.png $(wildcard $(OUT)/*_rigidflat/run $(OUT)/*_steelbox/run)
+	$(BIN)/rcsph-post compare -o $(OUT)/corrected.png $(wildcard $(OUT)/dx*_eta1.3_cfl0.3/run $(OUT)/*_corrected/run)
 	mkdir -p $(FIGDIR)
-	for f in resolution eta cfl variants impactor; do cp $(OUT)/$$f.png $(FIGDIR)/study_$$f.png; cp $(OUT)/$$f.csv $(FIGDIR)/study_$$f.csv; done
+	for f in resolution eta cfl variants impactor corrected; do cp $(OUT)/$$f.png $(FIGDIR)/study_$$f.png; cp $(OUT)/$$f.csv $(FIGDIR)/study_$$f.csv; done
