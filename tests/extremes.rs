@@ -142,6 +142,17 @@ extreme_test!(
     ],
     None
 );
+// The corrected kernel gradient with everything on: eroded particles and debris fall back to the
+// plain gradient (docs/model.md 15), and at 50 m/s the top face is shattered.
+extreme_test!(
+    corrected_gradient_every_switch_at_50_mps,
+    [
+        "numerics.kernel_correction=true",
+        "model.erosion=true",
+        "impactor.velocity=50.0"
+    ],
+    Some(0.001)
+);
 
 /// A long free vibration: 10 periods of a free-free bar's first longitudinal mode. The energy
 /// balance drifts less than 2%, and the kinetic energy passes through its minimum twice a period.
