@@ -166,6 +166,35 @@ fn compressive_damage_reaches_one_at_sqrt_eps_cru_and_stress_stays_zero() {
     assert!(crushed_at.unwrap() < 3000, "crushes during the compression");
 }
 
+/// A property of METHOD.md's reading, pinned so that a change to it is deliberate: the squared
+/// law `D = (eps_v^p)^2 / eps_cru` does not see the sign of `eps_v^p`, so a particle that has
+/// touched the cap once and then opens (the apex flow of a crack is dilatant) is counted as
+/// crushed with a positive plastic volume. Every crushed particle of the 16.7 mm K2000 beam is of
+/// this kind (docs/validation.md, "Why the finer beam runs away", item 6).
+#[test]
+fn dilatancy_after_cap_onset_counts_as_crushing() {
+    let eps_cru = K2000_E / K2000_SC / 10000.0;
+    let segs = [
+        // Hydrostatic compression to eps_v = -2e-3, past the cap at I1 = -1.25 sc (-1.28e-3).
+        Segment::strain(200, [-2e-3 / 3.0, -2e-3 / 3.0, -2e-3 / 3.0, 0.0, 0.0, 0.0]),
+        // Then hydrostatic opening to eps_v = +0.9.
+        Segment::strain(3000, [0.3, 0.3, 0.3, 0.0, 0.0, 0.0]),
+    ];
+    let rows = drive(&dppc(k2000()), &Model::default(), 0.01, &segs);
+    let onset = rows.iter().find(|r| r.eps_v_p < 0.0).expect("the cap yields");
+    assert!(onset.step <= 200 && onset.flags & flag::CRUSHED == 0);
+    let crushed = rows
+        .iter()
+        .find(|r| r.flags & flag::CRUSHED != 0)
+        .expect("crushed by opening");
+    assert!(crushed.step > 200, "crushed while opening, step {}", crushed.step);
+    assert!(
+        crushed.eps_v_p >= eps_cru.sqrt() && crushed.strain[0] > 0.0,
+        "eps_v_p {} at crushing",
+        crushed.eps_v_p
+    );
+}
+
 /// Uniaxial tension of the S800 mortar at particle size `dx`: returns the rows.
 fn tension(dx: f64, model: &Model, scale: f64) -> Vec<Row> {
     let spec = s800();
