@@ -7,8 +7,10 @@
 //! skips the candidates of the Verlet lists that lie outside the pair support `h_a + h_b` and
 //! keeps the pairs inside it, with their kernel-gradient factors, in [`Pairs`]; pass 2 runs at the
 //! same positions and smoothing lengths and reads them back instead of filtering and evaluating
-//! the kernel again (docs/performance.md). The switches are const generics, so a term that is off
-//! costs nothing in the loop.
+//! the kernel again (docs/performance.md). With `numerics.kernel_correction` pass 1 also sums the
+//! moment matrix and corrects the velocity gradient, and pass 2 takes the stresses through the
+//! same correction (`equations::kernel_correction`). The switches are const generics, so a term
+//! that is off costs nothing in the loop.
 
 use crate::equations::{
     artificial_stress, average_velocity, continuity, dot, kernel_correction, momentum, sub,

@@ -10,9 +10,9 @@
 //! The same `B_a` multiplies particle a's stress in the momentum equation,
 //! `dv_a/dt = sum_b m_b (sigma_a B_a / rho_a^2 + sigma_b B_b / rho_b^2) grad_a W_ab`, so that the
 //! forces stay the work conjugate of the corrected strain rate (the energy balance holds) and each
-//! pair's force stays antisymmetric (momentum is conserved to round-off). The plain gradient
-//! is symmetric positive semi-definite in `M` (every term is `|f| x_ab (x) x_ab`), so `B` is
-//! symmetric too. Where `M` is nearly singular (a particle with neighbours on a line or a plane:
+//! pair's force stays antisymmetric (momentum is conserved to round-off). Every term of `M` is
+//! `|f| x_ab (x) x_ab`, so `M` is symmetric positive semi-definite and `B` symmetric, which is
+//! what lets `sigma B` stand for `sigma B^T` in the forces. Where `M` is nearly singular (a particle with neighbours on a line or a plane:
 //! an eroded particle with its shrunken support, a lone debris particle) the correction would
 //! amplify noise, and the particle keeps the plain gradient.
 
