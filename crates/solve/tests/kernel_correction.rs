@@ -35,9 +35,8 @@ poisson_ratio = 0.17
 fn worst_strain_error(g: [[f64; 3]; 3], corrected: bool) -> f64 {
     let sc = scene(&scene_text(corrected));
     let pts = lattice([0.0, 0.0, 0.0], [0.07, 0.06, 0.05], 0.01);
-    let field = move |p: &[f64; 3]| {
-        [0, 1, 2].map(|r| g[r][0] * p[0] + g[r][1] * p[1] + g[r][2] * p[2])
-    };
+    let field =
+        move |p: &[f64; 3]| [0, 1, 2].map(|r| g[r][0] * p[0] + g[r][1] * p[1] + g[r][2] * p[2]);
     let set = particle_set(sc.clone(), vec![Part::new(pts, "block").velocity(field)]);
     let mut s = Solver::new(&set, sc).unwrap();
     s.step();
@@ -74,6 +73,9 @@ fn linear_fields_are_exact_at_free_surfaces() {
         // The positions move by v dt within the step, so the field the second half sees is
         // G (I + G dt)^-1: exact to about |G| dt = 1e-6 relative.
         assert!(corrected < 1e-5, "{name}: corrected {corrected}");
-        assert!(plain > 0.1, "{name}: the plain gradient should miss at the surface ({plain})");
+        assert!(
+            plain > 0.1,
+            "{name}: the plain gradient should miss at the surface ({plain})"
+        );
     }
 }

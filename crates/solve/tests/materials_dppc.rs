@@ -181,13 +181,20 @@ fn dilatancy_after_cap_onset_counts_as_crushing() {
         Segment::strain(3000, [0.3, 0.3, 0.3, 0.0, 0.0, 0.0]),
     ];
     let rows = drive(&dppc(k2000()), &Model::default(), 0.01, &segs);
-    let onset = rows.iter().find(|r| r.eps_v_p < 0.0).expect("the cap yields");
+    let onset = rows
+        .iter()
+        .find(|r| r.eps_v_p < 0.0)
+        .expect("the cap yields");
     assert!(onset.step <= 200 && onset.flags & flag::CRUSHED == 0);
     let crushed = rows
         .iter()
         .find(|r| r.flags & flag::CRUSHED != 0)
         .expect("crushed by opening");
-    assert!(crushed.step > 200, "crushed while opening, step {}", crushed.step);
+    assert!(
+        crushed.step > 200,
+        "crushed while opening, step {}",
+        crushed.step
+    );
     assert!(
         crushed.eps_v_p >= eps_cru.sqrt() && crushed.strain[0] > 0.0,
         "eps_v_p {} at crushing",

@@ -12,13 +12,14 @@ use rcsph_solve::run::Solver;
 
 const U: f64 = 237.9;
 
-fn scene_text(dx: f64, artificial: bool) -> String {
+fn scene_text(dx: f64, artificial: bool, corrected: bool) -> String {
     format!(
         r#"
 [model]
 average_velocity = false
 artificial_stress = {artificial}
 [numerics]
+kernel_correction = {corrected}
 dx = {dx}
 end_time = 1.0
 gravity = [0.0, 0.0, 0.0]
@@ -56,8 +57,8 @@ struct Outcome {
     particles: usize,
 }
 
-fn run(dx: f64, artificial: bool, end: f64) -> Outcome {
-    let sc = scene(&scene_text(dx, artificial));
+fn run(dx: f64, artificial: bool, corrected: bool, end: f64) -> Outcome {
+    let sc = scene(&scene_text(dx, artificial, corrected));
     let ring = |cx: f64| {
         lattice([cx - 0.04, -0.04, 0.0], [cx + 0.04, 0.04, 3.0 * dx], dx)
             .into_iter()
@@ -117,7 +118,7 @@ fn run(dx: f64, artificial: bool, end: f64) -> Outcome {
 
 #[test]
 fn rings_conserve_momentum_and_stay_whole() {
-    let o = run(0.001, true, 5e-5);
+    let o = run(0.001, true, false, 5e-5);
     eprintln!(
         "B2 dx 1 mm, artificial stress: {} particles, in-plane momentum error {:e}, max |v_z|/U {:.1e}, left ring velocity {:.1} m/s (started +{U}), isolated {}, spread {:.3}",
         o.particles, o.momentum, o.out_of_plane, o.left_velocity, o.isolated, o.spread
@@ -139,10 +140,15 @@ fn rings_conserve_momentum_and_stay_whole() {
 #[test]
 #[ignore = "the tensile instability without artificial stress, for docs/verification.md"]
 fn rings_without_artificial_stress() {
-    for (dx, artificial) in [(0.001, false), (0.001, true)] {
-        let o = run(dx, artificial, 2e-4);
+    // The last row: the corrected kernel gradient (docs/model.md 15) with the artificial stress.
+    for (dx, artificial, corrected) in [
+        (0.001, false, false),
+        (0.001, true, false),
+        (0.001, true, true),
+    ] {
+        let o = run(dx, artificial, corrected, 2e-4);
         eprintln!(
-            "B2 dx {dx}, artificial stress {artificial}: {} particles, in-plane momentum error {:e}, max |v_z|/U {:.1e}, left ring velocity {:.1} m/s, isolated {}, spread {:.3}",
+            "B2 dx {dx}, artificial stress {artificial}, corrected {corrected}: {} particles, in-plane momentum error {:e}, max |v_z|/U {:.1e}, left ring velocity {:.1} m/s, isolated {}, spread {:.3}",
             o.particles, o.momentum, o.out_of_plane, o.left_velocity, o.isolated, o.spread
         );
         assert!(o.momentum < 1e-12);
