@@ -46,6 +46,21 @@ pub fn reflect_sym(t: &Sym6, axes: u8) -> Sym6 {
     s
 }
 
+/// A row-major 3x3 matrix (not symmetric in general: `sigma B / rho^2` of the corrected
+/// gradient) of a ghost: component (r, c) changes sign when exactly one of r, c is the normal of
+/// a plane in `axes`, i.e. `R P R` with `R` the reflection.
+#[inline]
+pub fn reflect_mat(p: &[f64; 9], axes: u8) -> [f64; 9] {
+    let s = [0, 1, 2].map(|k| if axes & (1 << k) != 0 { -1.0 } else { 1.0 });
+    let mut out = *p;
+    for r in 0..3 {
+        for c in 0..3 {
+            out[3 * r + c] *= s[r] * s[c];
+        }
+    }
+    out
+}
+
 #[inline]
 pub fn reflect_vec(v: &[f64; 3], axes: u8) -> [f64; 3] {
     let mut out = *v;
@@ -190,7 +205,7 @@ impl Mirrors {
     /// Row-major 3x3 matrices of the ghosts, reflected from their sources (`R P R`).
     pub fn refresh_mat(&self, v: &mut [[f64; 9]], n: usize) {
         for (g, &s) in self.source.iter().enumerate() {
-            v[n + g] = crate::equations::kernel_correction::reflect(&v[s as usize], self.axes[g]);
+            v[n + g] = reflect_mat(&v[s as usize], self.axes[g]);
         }
     }
 }
@@ -205,6 +220,21 @@ pub fn clamp_velocity(clamps: &[Clamp], clamp: u16) -> Option<[f64; 3]> {
 mod tests {
     use super::*;
     use rcsph_exchange::scene::Axis;
+
+    #[test]
+    fn matrix_reflection_agrees_with_the_symmetric_one() {
+        // Mirror in y: entries (0,1), (1,0), (1,2), (2,1) change sign, as xy and yz of a Sym6.
+        let p = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0];
+        assert_eq!(
+            reflect_mat(&p, 2),
+            [1.0, -2.0, 3.0, -4.0, 5.0, -6.0, 7.0, -8.0, 9.0]
+        );
+        let t: Sym6 = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0];
+        let full = |t: &Sym6| [t[0], t[3], t[5], t[3], t[1], t[4], t[5], t[4], t[2]];
+        for axes in 0..8u8 {
+            assert_eq!(reflect_mat(&full(&t), axes), full(&reflect_sym(&t, axes)));
+        }
+    }
 
     #[test]
     fn quarter_model_gets_corner_ghosts_and_plane_particles_none() {

@@ -76,6 +76,8 @@ impl Pairs {
 
 /// Kernel of a pair inside its support (pass 1).
 struct Pair {
+    /// `x_ab = x_a - x_b`.
+    x: [f64; 3],
     /// `W_ab`; zero unless asked for.
     w: f64,
     /// `grad_a W_ab`.
@@ -100,6 +102,7 @@ fn pair(e: &Ext, pa: &[f64; 3], ha: f64, b: usize, with_w: bool) -> Option<Pair>
     let f = kernel::grad_factor(r, h_ab);
     let w = if with_w { kernel::w(r, h_ab) } else { 0.0 };
     Some(Pair {
+        x,
         w,
         grad: [f * x[0], f * x[1], f * x[2]],
         f,
@@ -155,7 +158,7 @@ fn rates_impl<const XSPH: bool, const CORR: bool>(
             let mut k = 0u32;
             for &j in nb.of(i) {
                 let j = j as usize;
-                let Some(Pair { w, grad, f, .. }) = pair(e, &pi, hi, j, smooth) else {
+                let Some(Pair { x, w, grad, f }) = pair(e, &pi, hi, j, smooth) else {
                     continue;
                 };
                 pj[k as usize] = j as u32;
@@ -170,7 +173,6 @@ fn rates_impl<const XSPH: bool, const CORR: bool>(
                 velocity_gradient::accumulate(&mut lg, mj, &v, &grad);
                 if CORR {
                     // The moment matrix is the same sum with x_ab for v_ab.
-                    let x = sub(&pi, &e.pos[j]);
                     velocity_gradient::accumulate(&mut mm, mj, &x, &grad);
                 }
                 if smooth {

@@ -85,20 +85,6 @@ pub fn acceleration(m_b: f64, pa: &[f64; 9], pb: &[f64; 9], pi: f64, grad: &[f64
     out
 }
 
-/// A row-major matrix of a mirror ghost: component (r, c) changes sign when exactly one of r, c
-/// is the normal of a plane in `axes` (`R P R` with `R` the reflection).
-#[inline]
-pub fn reflect(p: &[f64; 9], axes: u8) -> [f64; 9] {
-    let s = [0, 1, 2].map(|k| if axes & (1 << k) != 0 { -1.0 } else { 1.0 });
-    let mut out = *p;
-    for r in 0..3 {
-        for c in 0..3 {
-            out[3 * r + c] *= s[r] * s[c];
-        }
-    }
-    out
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -110,17 +96,6 @@ mod tests {
         assert_eq!(b, [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 2.0]);
         let line = [1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
         assert_eq!(correction(&line), IDENTITY);
-    }
-
-    #[test]
-    fn reflection_is_r_p_r() {
-        let p = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0];
-        // Mirror in y: entries (0,1), (1,0), (1,2), (2,1) change sign.
-        assert_eq!(
-            reflect(&p, 2),
-            [1.0, -2.0, 3.0, -4.0, 5.0, -6.0, 7.0, -8.0, 9.0]
-        );
-        assert_eq!(reflect(&reflect(&p, 5), 5), p);
     }
 
     #[test]
