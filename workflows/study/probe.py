@@ -12,6 +12,11 @@ K2000 section (150 x 250 mm) unless given.
                                    of the concrete and of the steel cells, and the bars' stress
   probe.py side-uz VTU DX X0       vertical displacement (mm) of the side-face row from x = X0
                                    (E eroded, C crushed)
+  probe.py crushed RUN             crushed particles: how many have a positive total volumetric
+                                   strain (its median), how many lie in the bottom half of the
+                                   section and more than 0.2 m from mid-span
+  probe.py overstrength RUN        concrete particles whose largest principal stress exceeds st:
+                                   how many, how many cracked, the largest, their median damage
 """
 import glob
 import sys
@@ -86,6 +91,25 @@ def side_uz(vtu, dx, x_lo, length=1.2, depth=0.25):
         print("".join(row))
 
 
+def crushed(run, depth=0.25):
+    for name, x0, d in frames(run):
+        c = d["crushed"] > 0
+        ev = np.trace(d["strain"].reshape(-1, 3, 3), axis1=1, axis2=2)
+        med = np.median(ev[c]) if c.any() else 0.0
+        print(name, "crushed %d, with tr(eps) > 0 %d (median %+.3f), bottom half %d, x > 0.2 m %d"
+              % (c.sum(), (c & (ev > 0)).sum(), med, (c & (x0[:, 2] < 0.5 * depth)).sum(), (c & (x0[:, 0] > 0.2)).sum()))
+
+
+def overstrength(run, st=3.16e6):
+    for name, x0, d in frames(run):
+        w = np.linalg.eigvalsh(d["stress"].reshape(-1, 3, 3))[:, 2]
+        conc = d["material"] == 0
+        over = conc & (w > 1.01 * st)
+        med = np.median(d["damage_tension"][over]) if over.any() else 0.0
+        print(name, "above st %d, cracked %d, largest %.2f MPa, median tension damage %.2f"
+              % (over.sum(), (over & (d["cracked"] > 0)).sum(), w[conc].max() / 1e6, med))
+
+
 if __name__ == "__main__":
     cmd, args = sys.argv[1], sys.argv[2:]
     if cmd == "yielded":
@@ -96,5 +120,9 @@ if __name__ == "__main__":
         section(args[0], float(args[1]))
     elif cmd == "side-uz":
         side_uz(args[0], float(args[1]), float(args[2]))
+    elif cmd == "crushed":
+        crushed(args[0])
+    elif cmd == "overstrength":
+        overstrength(args[0])
     else:
         sys.exit(__doc__)

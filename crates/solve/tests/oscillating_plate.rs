@@ -118,6 +118,76 @@ fn period_at_h_over_dx_5() {
     assert!((t / T_THEORY - 1.0).abs() < 0.05, "T = {t}");
 }
 
+/// Mean `D_xx / (-kdot z)` of each particle layer through the plate after one step of the pure
+/// bending field `v = kdot (-x z, 0, x^2 / 2)` (no clamp; the particles of 0.06 < x < 0.14).
+fn bending_strain_rate_per_layer(n: f64, corrected: bool) -> Vec<f64> {
+    let dx = H / n;
+    let text = scene_text(dx, false, corrected).replace(
+        "[[clamps]]\nmin = [-1.0, -1.0, -1.0]\nmax = [0.0, 1.0, 1.0]\n",
+        "",
+    );
+    let sc = scene(&text);
+    let kd = 1e-3;
+    let pts = lattice([0.0, 0.0, -0.5 * H], [L, 3.0 * dx, 0.5 * H], dx);
+    let field = move |p: &[f64; 3]| [-kd * p[0] * p[2], 0.0, 0.5 * kd * p[0] * p[0]];
+    let set = particle_set(sc.clone(), vec![Part::new(pts, "plate").velocity(field)]);
+    let mut s = Solver::new(&set, sc).unwrap();
+    s.step();
+    let dt = s.clock.time;
+    let layers = n as usize;
+    let (mut sum, mut count) = (vec![0.0; layers], vec![0usize; layers]);
+    for i in 0..s.state.len() {
+        let p = s.state.pos0[i];
+        let k = ((p[2] + 0.5 * H) / dx).floor() as usize;
+        if (0.06..0.14).contains(&p[0]) && p[2].abs() > 1e-9 {
+            sum[k] += s.state.strain[i][0] / dt / (-kd * p[2]);
+            count[k] += 1;
+        }
+    }
+    sum.iter()
+        .zip(&count)
+        .filter(|(_, &c)| c > 0)
+        .map(|(s, &c)| s / c as f64)
+        .collect()
+}
+
+/// Why the plain gradient's plate is too soft: in pure bending its surface layers see too little
+/// of their axial strain rate (65 % at H/dx = 5, 72 % at 10), while the layers inside are right
+/// to the lattice gradient error (< 1 %). The corrected gradient is exact inside and, the field
+/// being quadratic, keeps an O(dx) error in the surface layer (85 % and 93 %).
+#[test]
+fn surface_layers_miss_bending_strain_rate_with_the_plain_gradient() {
+    for n in [5.0, 10.0] {
+        let plain = bending_strain_rate_per_layer(n, false);
+        let corrected = bending_strain_rate_per_layer(n, true);
+        eprintln!("B1 bending strain rate per layer, H/dx = {n}: plain {plain:.4?}, corrected {corrected:.4?}");
+        let (inner, last) = (1..plain.len() - 1, plain.len() - 1);
+        for r in [&plain, &corrected] {
+            assert!(
+                (r[0] - r[last]).abs() < 1e-6,
+                "the plate is symmetric: {r:?}"
+            );
+        }
+        assert!(plain[0] < 0.8, "plain surface layer {}", plain[0]);
+        assert!(corrected[0] > plain[0] + 0.1 && corrected[0] < 1.0);
+        for k in inner {
+            // Two layers in from the surface the support (2.6 dx) no longer reaches outside.
+            if k.min(last - k) >= 2 {
+                assert!(
+                    (plain[k] - 1.0).abs() < 1e-2,
+                    "plain layer {k}: {}",
+                    plain[k]
+                );
+                assert!(
+                    (corrected[k] - 1.0).abs() < 1e-6,
+                    "corrected layer {k}: {}",
+                    corrected[k]
+                );
+            }
+        }
+    }
+}
+
 /// The corrected gradient in the linear regime (V_f = 1e-5): the error falls from H/dx = 5 to 10
 /// at an observed order above 1.5 (about 1.8 measured; a consistent first-order-exact gradient
 /// gives second order), and H/dx = 10 is within 7% (6.1% measured, against the issue's 5%).
@@ -158,11 +228,15 @@ fn period_convergence() {
         );
     }
     // The corrected gradient, linear regime and the issue's amplitude.
+    // Also from the half period of the tip displacement: a clean sinusoid gives the same T.
     for n in [5.0, 10.0, 14.0] {
-        let (tq, _) = period(H / n, false, true, false, 1e-5);
+        let (tq, th) = period(H / n, false, true, true, 1e-5);
+        let th = th.expect("the tip returns within a period");
         eprintln!(
-            "B1 H/dx = {n}, corrected, V_f = 1e-5: T = {tq:.4} s ({:.4} of theory)",
-            tq / T_THEORY
+            "B1 H/dx = {n}, corrected, V_f = 1e-5: T = {tq:.4} s ({:.4} of theory); from the \
+             half period {th:.4} s ({:.4})",
+            tq / T_THEORY,
+            th / T_THEORY
         );
     }
     for artificial in [false, true] {
