@@ -258,23 +258,14 @@ fn acc_impl<const AS: bool, const CORR: bool>(
                 let grad = [f * x[0], f * x[1], f * x[2]];
                 let w = if AS { kernel::w(r2.sqrt(), h_ab) } else { 0.0 };
                 let v = sub(&vi, &e.vel[j]);
-                let sj = &e.sr2[j];
-                let mut s = [
-                    si[0] + sj[0],
-                    si[1] + sj[1],
-                    si[2] + sj[2],
-                    si[3] + sj[3],
-                    si[4] + sj[4],
-                    si[5] + sj[5],
-                ];
+                // Artificial stress `R_ab f^n` of the pair and its acceleration.
+                let mut r = [0.0; 6];
                 let mut dr = [0.0; 3];
                 if AS {
                     let fac = artificial_stress::pair_factor(w, w_dx, n_exp);
                     let (ri, rj) = (&e.rs[i], &e.rs[j]);
-                    let mut r = [0.0; 6];
                     for k in 0..6 {
                         r[k] = fac * (ri[k] + rj[k]);
-                        s[k] += r[k];
                     }
                     dr = momentum::acceleration(e.mass[j], &r, 0.0, &grad);
                     for k in 0..3 {
@@ -302,6 +293,14 @@ fn acc_impl<const AS: bool, const CORR: bool>(
                     }
                     da
                 } else {
+                    let sj = &e.sr2[j];
+                    let mut s = [0.0; 6];
+                    for k in 0..6 {
+                        s[k] = si[k] + sj[k];
+                        if AS {
+                            s[k] += r[k];
+                        }
+                    }
                     momentum::acceleration(mj, &s, p, &grad)
                 };
                 for k in 0..3 {
