@@ -71,8 +71,8 @@ $(foreach d,$(QUARTER_DXS),$(eval $(call case,$(call name,$(d),1.3,0.3)_quarter,
 
 # Rigid against deformable impactor, both with a flat 200 x 150 mm face, 300 kg at 4.4 m/s, at
 # 25 mm: the rigid flat impactor of the scene, and an elastic steel box of particles of the same
-# face and mass (200 x 150 x 1275 mm) in its place, struck through the SPH sums (no contact law
-# between bodies: the interface acts as perfect bond, which matters only if the weight rebounds).
+# face and mass (200 x 150 x 1275 mm) in its place, once bonded to the beam through the SPH sums
+# and once meeting it by contact between bodies.
 FLAT := impactor.shape="flat" impactor.size=[0.2,0.15]
 $(eval $(call case,$(call name,0.025,1.3,0.3)_rigidflat,numerics.dx=0.025 $(FLAT)))
 $(OUT)/steelbox.toml: $(SCENE)
@@ -83,12 +83,19 @@ $(OUT)/steelbox.toml: $(SCENE)
 	  'material = "impactor_steel"' \
 	  'shape = { type = "box", min = [-0.1, -0.075, 0.25], max = [0.1, 0.075, 1.525] }' \
 	  'velocity = [0.0, 0.0, -4.4]' >> $@
-$(OUT)/$(call name,0.025,1.3,0.3)_steelbox/particles.bin: $(OUT)/steelbox.toml | tools
-	@mkdir -p $(@D)
-	$(BIN)/rcsph-prep $< -o $@ --set numerics.end_time=$(END) --set output.frame_every=0.005 --set output.checkpoint_every=0.005 --set numerics.dx=0.025
-$(OUT)/$(call name,0.025,1.3,0.3)_steelbox/run/summary.json: $(OUT)/$(call name,0.025,1.3,0.3)_steelbox/particles.bin
-	$(ROOT)/workflows/solve-or-resume.sh $(BIN)/rcsph-solve $< $(OUT)/$(call name,0.025,1.3,0.3)_steelbox/run --threads $(THREADS) --quiet
-impactor: $(foreach c,rigidflat steelbox,$(OUT)/$(call name,0.025,1.3,0.3)_$(c)/run/summary.json)
+# $(call boxcase,SUFFIX,SETTINGS): the steel box of particles with extra settings.
+define boxcase
+$(OUT)/$(call name,0.025,1.3,0.3)_$(1)/particles.bin: $(OUT)/steelbox.toml | tools
+	@mkdir -p $$(@D)
+	$(BIN)/rcsph-prep $$< -o $$@ --set numerics.end_time=$(END) --set output.frame_every=0.005 --set output.checkpoint_every=0.005 --set numerics.dx=0.025 $(foreach s,$(2),--set $(s))
+$(OUT)/$(call name,0.025,1.3,0.3)_$(1)/run/summary.json: $(OUT)/$(call name,0.025,1.3,0.3)_$(1)/particles.bin
+	$(ROOT)/workflows/solve-or-resume.sh $(BIN)/rcsph-solve $$< $(OUT)/$(call name,0.025,1.3,0.3)_$(1)/run --threads $(THREADS) --quiet
+endef
+# Bonded to the beam through the SPH sums (the default), and meeting it by contact between
+# bodies (model.body_interaction = "contact", docs/model.md 17).
+$(eval $(call boxcase,steelbox,))
+$(eval $(call boxcase,steelboxcontact,model.body_interaction="contact"))
+impactor: $(foreach c,rigidflat steelbox steelboxcontact,$(OUT)/$(call name,0.025,1.3,0.3)_$(c)/run/summary.json)
 
 resolution: $(foreach c,$(RES_CASES),$(OUT)/$(c)/run/summary.json)
 noerosion: $(foreach c,$(NOERO_CASES),$(OUT)/$(c)/run/summary.json)
@@ -111,7 +118,7 @@ figures: | tools
 	$(BIN)/rcsph-post compare -o $(OUT)/eta.png $(BASE) $(wildcard $(OUT)/dx0.025_eta1.[25]_cfl0.3/run)
 	$(BIN)/rcsph-post compare -o $(OUT)/cfl.png $(BASE) $(wildcard $(OUT)/dx0.025_eta1.3_cfl0.[15]/run)
 	$(BIN)/rcsph-post compare -o $(OUT)/variants.png $(BASE) $(wildcard $(OUT)/*_noerosion/run $(OUT)/*_quarter/run)
-	$(BIN)/rcsph-post compare -o $(OUT)/impactor.png $(wildcard $(OUT)/*_rigidflat/run $(OUT)/*_steelbox/run)
+	$(BIN)/rcsph-post compare -o $(OUT)/impactor.png $(wildcard $(OUT)/*_rigidflat/run $(OUT)/*_steelbox/run $(OUT)/*_steelboxcontact/run)
 	$(BIN)/rcsph-post compare -o $(OUT)/corrected.png $(wildcard $(OUT)/dx*_eta1.3_cfl0.3/run $(OUT)/*_corrected/run)
 	mkdir -p $(FIGDIR)
 	for f in resolution eta cfl variants impactor corrected; do cp $(OUT)/$$f.png $(FIGDIR)/study_$$f.png; cp $(OUT)/$$f.csv $(FIGDIR)/study_$$f.csv; done

@@ -10,7 +10,7 @@
 //! Round shapes (cylinder, sphere, ring) use centres `c + (i + 1/2) dx` about their own centre
 //! across their section, so they are symmetric about it and no particle sits on a plane through it.
 
-use rcsph_exchange::scene::{Axis, Shape};
+use rcsph_exchange::scene::Shape;
 
 /// Tolerance for "on the lattice" and "within the radius": a billionth of dx.
 pub const TOL: f64 = 1e-9;
@@ -85,51 +85,9 @@ pub fn bar_section(
         .collect()
 }
 
-/// Axes of a round shape: (axial index, the two cross-section indices).
-fn axes_of(axis: Axis) -> (usize, usize, usize) {
-    match axis {
-        Axis::X => (0, 1, 2),
-        Axis::Y => (1, 2, 0),
-        Axis::Z => (2, 0, 1),
-    }
-}
-
 /// True when `p` lies inside `shape` (boundary included, within TOL dx).
 pub fn contains(shape: &Shape, p: &[f64; 3], dx: f64) -> bool {
-    let t = TOL * dx;
-    match shape {
-        Shape::Box { min, max } => (0..3).all(|k| p[k] >= min[k] - t && p[k] <= max[k] + t),
-        Shape::Sphere { centre, radius } => {
-            (0..3)
-                .map(|k| (p[k] - centre[k]).powi(2))
-                .sum::<f64>()
-                .sqrt()
-                <= radius + t
-        }
-        Shape::Cylinder {
-            centre,
-            radius,
-            length,
-            axis,
-        } => {
-            let (ax, u, v) = axes_of(*axis);
-            let rr = ((p[u] - centre[u]).powi(2) + (p[v] - centre[v]).powi(2)).sqrt();
-            rr <= radius + t && (p[ax] - centre[ax]).abs() <= 0.5 * length + t
-        }
-        Shape::Ring {
-            centre,
-            inner_radius,
-            outer_radius,
-            thickness,
-            axis,
-        } => {
-            let (ax, u, v) = axes_of(*axis);
-            let rr = ((p[u] - centre[u]).powi(2) + (p[v] - centre[v]).powi(2)).sqrt();
-            rr <= outer_radius + t
-                && rr >= inner_radius - t
-                && (p[ax] - centre[ax]).abs() <= 0.5 * thickness + t
-        }
-    }
+    shape.contains(p, TOL * dx)
 }
 
 /// Exact volume of a shape (for the nominal mass).
@@ -168,7 +126,7 @@ pub fn fill(shape: &Shape, dx: f64) -> Vec<[f64; 3]> {
             axis,
             ..
         } => {
-            let (ax, _, _) = axes_of(*axis);
+            let (ax, _, _) = axis.frame();
             [0, 1, 2].map(|k| {
                 if k == ax {
                     axis_centres(centre[k] - 0.5 * length, centre[k] + 0.5 * length, dx)
@@ -195,6 +153,7 @@ pub fn fill(shape: &Shape, dx: f64) -> Vec<[f64; 3]> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use rcsph_exchange::scene::Axis;
 
     #[test]
     fn centred_axis_is_mirror_exact() {

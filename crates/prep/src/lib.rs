@@ -130,10 +130,7 @@ fn check_overlap(
     let dx = scene.numerics.dx;
     let mine = &draft.position[first..];
     if let Some(b) = &scene.beam {
-        let beam_box = rcsph_exchange::scene::Shape::Box {
-            min: [-0.5 * b.length, -0.5 * b.width, 0.0],
-            max: [0.5 * b.length, 0.5 * b.width, b.depth],
-        };
+        let beam_box = b.outline();
         if let Some(p) = mine.iter().find(|p| lattice::contains(&beam_box, p, dx)) {
             return Err(SceneError::new(
                 label,

@@ -178,7 +178,7 @@ impl Mirrors {
     }
 
     /// Appends the ghosts' copies of a scalar per-particle array.
-    pub fn extend_scalar(&self, v: &mut Vec<f64>) {
+    pub fn extend_scalar<T: Copy>(&self, v: &mut Vec<T>) {
         for &s in &self.source {
             v.push(v[s as usize]);
         }

@@ -26,6 +26,10 @@ pub struct Neighbours {
     cell_cursor: Vec<u32>,
     /// `(x, y, z, h)` of `cell_items[k]` at `k`: the candidate scan reads memory in order.
     cell_xyzh: Vec<[f64; 4]>,
+    /// Candidates of another body, moved out of `list` by [`Neighbours::split_bodies`]: slots
+    /// `i * stride .. i * stride + cross_count[i]` (empty unless bodies are split).
+    cross: Vec<u32>,
+    cross_count: Vec<u32>,
     /// Positions of the real particles at the last build, and the skin of that build.
     ref_pos: Vec<[f64; 3]>,
     skin: f64,
@@ -121,6 +125,7 @@ impl Neighbours {
         let h_max = h.iter().fold(0.0f64, |a, &b| a.max(b));
         let grid = Grid::cover(pos, SUPPORT * h_max + skin);
         self.skin = skin;
+        self.cross_count.clear();
         self.ref_pos.clear();
         self.ref_pos.extend_from_slice(&pos[..n_real]);
         self.cell_of.clear();
@@ -205,6 +210,49 @@ impl Neighbours {
         }
     }
 
+    /// Moves each real particle's candidates of another body (`body[j] != body[i]`, `body` over
+    /// reals and ghosts) out of its list into its contact list, both kept in index order: the
+    /// SPH passes then never see a pair across bodies, and body contact reads [`Self::across`].
+    pub fn split_bodies(&mut self, body: &[u16]) {
+        let (n, stride) = (self.count.len(), self.stride);
+        self.cross.resize(n * stride, 0);
+        self.cross_count.clear();
+        self.cross_count.resize(n, 0);
+        (
+            self.list.par_chunks_mut(stride),
+            self.count.par_iter_mut(),
+            self.cross.par_chunks_mut(stride),
+            self.cross_count.par_iter_mut(),
+        )
+            .into_par_iter()
+            .enumerate()
+            .with_min_len(128)
+            .for_each(|(i, (slots, count, cross, cross_count))| {
+                let (mut keep, mut moved) = (0, 0);
+                for s in 0..*count as usize {
+                    let j = slots[s];
+                    if body[j as usize] == body[i] {
+                        slots[keep] = j;
+                        keep += 1;
+                    } else {
+                        cross[moved] = j;
+                        moved += 1;
+                    }
+                }
+                *count = keep as u32;
+                *cross_count = moved as u32;
+            });
+    }
+
+    /// Candidates of particle `i` in other bodies, in index order (after [`Self::split_bodies`]).
+    #[inline]
+    pub fn across(&self, i: usize) -> &[u32] {
+        match self.cross_count.get(i) {
+            Some(&c) => &self.cross[i * self.stride..i * self.stride + c as usize],
+            None => &[],
+        }
+    }
+
     /// Slots per particle: no particle has more candidates.
     pub fn stride(&self) -> usize {
         self.stride
@@ -264,5 +312,51 @@ mod tests {
                 .collect();
             assert_eq!(got, want, "particle {i}");
         }
+    }
+
+    /// Splitting by body partitions each list exactly: the same-body candidates stay, in order,
+    /// the others move to the contact list, in order, and nothing is lost or duplicated.
+    #[test]
+    fn split_bodies_partitions_each_list() {
+        let mut pos = Vec::new();
+        for i in 0..8 {
+            for j in 0..5 {
+                for k in 0..4 {
+                    pos.push([i as f64, j as f64 + 0.1 * i as f64, k as f64]);
+                }
+            }
+        }
+        let h = vec![0.8; pos.len()];
+        let body: Vec<u16> = pos
+            .iter()
+            .map(|p| u16::from(p[0] > 3.5) + u16::from(p[2] > 2.5))
+            .collect();
+        let mut nb = Neighbours::default();
+        let n_real = pos.len() - 6;
+        nb.build(&pos, &h, n_real, 0.1);
+        let before: Vec<Vec<u32>> = (0..n_real).map(|i| nb.of(i).to_vec()).collect();
+        assert!(nb.across(0).is_empty(), "no contact list before a split");
+        nb.split_bodies(&body);
+        let mut moved = 0;
+        for (i, all) in before.iter().enumerate() {
+            let same: Vec<u32> = all
+                .iter()
+                .copied()
+                .filter(|&j| body[j as usize] == body[i])
+                .collect();
+            let other: Vec<u32> = all
+                .iter()
+                .copied()
+                .filter(|&j| body[j as usize] != body[i])
+                .collect();
+            assert_eq!(nb.of(i), &same[..], "particle {i}");
+            assert_eq!(nb.across(i), &other[..], "particle {i}");
+            moved += other.len();
+        }
+        assert!(moved > 0);
+        // A fresh build forgets the split.
+        nb.build(&pos, &h, n_real, 0.1);
+        assert_eq!(nb.of(0), &before[0][..]);
+        assert!(nb.across(0).is_empty());
     }
 }

@@ -1,9 +1,10 @@
 //! B2: colliding rubber rings (Gray, Monaghan and Swift 2001), in plane strain between two z
 //! symmetry planes. Total momentum is conserved to round-off and no particle is torn off.
 //!
-//! Known wrong (docs/verification.md): the issue expects the rings to rebound; at dx = 1 mm with
-//! the artificial stress they slow from 237.9 to about 76 m/s by 1.4e-4 s and then move on
-//! together instead of separating. The `#[ignore]`d study reports both switches.
+//! Through the SPH sums (`body_interaction = "kernel"`, the default) the rings are bonded where
+//! they meet: at dx = 1 mm with the artificial stress they slow from 237.9 to about 76 m/s by
+//! 1.4e-4 s and then move on together instead of separating. With contact between bodies
+//! (`"contact"`, docs/model.md 17) they rebound. docs/verification.md has the numbers.
 
 mod common;
 use common::*;
@@ -12,11 +13,27 @@ use rcsph_solve::run::Solver;
 
 const U: f64 = 237.9;
 
-fn scene_text(dx: f64, artificial: bool, corrected: bool) -> String {
+/// How a run is set up: the artificial stress, the corrected gradient, and whether the two rings
+/// meet by contact between bodies instead of sharing the SPH sums.
+#[derive(Clone, Copy, Debug)]
+struct Setup {
+    artificial: bool,
+    corrected: bool,
+    contact: bool,
+}
+
+fn scene_text(dx: f64, s: Setup) -> String {
+    let Setup {
+        artificial,
+        corrected,
+        contact,
+    } = s;
+    let interaction = if contact { "contact" } else { "kernel" };
     format!(
         r#"
 [model]
 average_velocity = false
+body_interaction = "{interaction}"
 artificial_stress = {artificial}
 [numerics]
 kernel_correction = {corrected}
@@ -36,8 +53,15 @@ keep = "positive"
 axis = "z"
 at = {w}
 keep = "negative"
+[[bodies]]
+material = "rubber"
+shape = {{ type = "ring", centre = [-0.041, 0.0, {c}], inner_radius = 0.03, outer_radius = 0.04, thickness = {w} }}
+[[bodies]]
+material = "rubber"
+shape = {{ type = "ring", centre = [0.041, 0.0, {c}], inner_radius = 0.03, outer_radius = 0.04, thickness = {w} }}
 "#,
-        w = 3.0 * dx
+        w = 3.0 * dx,
+        c = 1.5 * dx
     )
 }
 
@@ -55,10 +79,15 @@ struct Outcome {
     /// radius.
     spread: f64,
     particles: usize,
+    /// Worst |energy_error| over the run.
+    energy: f64,
+    /// Smallest distance between a particle of one ring and one of the other at the end, over dx.
+    gap: f64,
 }
 
-fn run(dx: f64, artificial: bool, corrected: bool, end: f64) -> Outcome {
-    let sc = scene(&scene_text(dx, artificial, corrected));
+/// Runs to `end`; with `trace` prints the left ring's velocity every 2e-5 s.
+fn run(dx: f64, setup: Setup, end: f64, trace: bool) -> Outcome {
+    let sc = scene(&scene_text(dx, setup));
     let ring = |cx: f64| {
         lattice([cx - 0.04, -0.04, 0.0], [cx + 0.04, 0.04, 3.0 * dx], dx)
             .into_iter()
@@ -78,10 +107,37 @@ fn run(dx: f64, artificial: bool, corrected: bool, end: f64) -> Outcome {
     let n = set.len();
     let mut s = Solver::new(&set, sc).unwrap();
     let left: Vec<bool> = (0..n).map(|i| s.state.pos0[i][0] < 0.0).collect();
-    let mut worst: f64 = 0.0;
+    let left_velocity = |s: &Solver| {
+        let (mut m, mut mv) = (0.0, 0.0);
+        for i in (0..n).filter(|&i| left[i]) {
+            m += s.state.mass[i];
+            mv += s.state.mass[i] * s.state.vel[i][0];
+        }
+        mv / m
+    };
+    let (mut worst, mut energy, mut next_trace): (f64, f64, f64) = (0.0, 0.0, 0.0);
     while s.clock.time < end {
         s.step();
         let r = s.row();
+        energy = energy.max(r.energy_error.abs());
+        if trace && s.clock.time >= next_trace {
+            let front = |want_left: bool, sign: f64| {
+                (0..n)
+                    .filter(|&i| left[i] == want_left)
+                    .map(|i| sign * s.state.pos[i][0])
+                    .fold(f64::NEG_INFINITY, f64::max)
+                    * sign
+            };
+            eprintln!(
+                "  t {:.2e} s: left ring {:+.1} m/s, fronts {:+.2} / {:+.2} mm, energy error {:.1e}",
+                s.clock.time,
+                left_velocity(&s),
+                1e3 * front(true, 1.0),
+                1e3 * front(false, -1.0),
+                r.energy_error
+            );
+            next_trace += 2e-5;
+        }
         let scale: f64 = (0..n)
             .map(|i| s.state.mass[i] * s.state.vel[i].iter().map(|v| v * v).sum::<f64>().sqrt())
             .sum();
@@ -105,6 +161,16 @@ fn run(dx: f64, artificial: bool, corrected: bool, end: f64) -> Outcome {
     let mut nb = Neighbours::default();
     nb.build(&s.state.pos, &vec![0.75 * dx; n], n, 0.0);
     let isolated = (0..n).filter(|&i| nb.of(i).is_empty()).count();
+    let mut gap = f64::INFINITY;
+    for i in (0..n).filter(|&i| left[i]) {
+        for j in (0..n).filter(|&j| !left[j]) {
+            let d: f64 = (0..3)
+                .map(|k| (s.state.pos[i][k] - s.state.pos[j][k]).powi(2))
+                .sum();
+            gap = gap.min(d);
+        }
+    }
+    let gap = gap.sqrt() / dx;
     let out_of_plane = s.state.vel.iter().map(|v| v[2].abs()).fold(0.0, f64::max) / U;
     Outcome {
         momentum: worst,
@@ -113,12 +179,77 @@ fn run(dx: f64, artificial: bool, corrected: bool, end: f64) -> Outcome {
         isolated,
         spread,
         particles: n,
+        energy,
+        gap,
     }
+}
+
+const KERNEL_AS: Setup = Setup {
+    artificial: true,
+    corrected: false,
+    contact: false,
+};
+
+const CONTACT_AS: Setup = Setup {
+    artificial: true,
+    corrected: false,
+    contact: true,
+};
+
+fn report(label: &str, o: &Outcome) {
+    eprintln!(
+        "B2 {label}: {} particles, in-plane momentum error {:e}, max |v_z|/U {:.1e}, left ring velocity {:+.1} m/s (started +{U}), isolated {}, spread {:.3}, worst energy error {:.2e}, gap {:.2} dx",
+        o.particles, o.momentum, o.out_of_plane, o.left_velocity, o.isolated, o.spread, o.energy, o.gap
+    );
+}
+
+/// With contact between bodies (docs/model.md 17) the rings are not bonded where they meet:
+/// they flatten, and the left ring comes back at more than a tenth of its impact speed, with
+/// momentum to round-off and the energy balance within 1 %. dx = 2 mm (five particles through
+/// the wall), so the rebound takes 6.2e-4 s; the ignored test below shows the 1 mm rings
+/// separating.
+#[test]
+fn rings_rebound_when_they_meet_by_contact() {
+    let o = run(0.002, CONTACT_AS, 6.2e-4, false);
+    report("dx 2 mm, contact, artificial stress, to 6.2e-4 s", &o);
+    assert!(o.momentum < 1e-12, "momentum {}", o.momentum);
+    assert!(
+        o.left_velocity < -0.1 * U,
+        "the left ring rebounds: {} m/s",
+        o.left_velocity
+    );
+    assert_eq!(o.isolated, 0, "no particle torn off");
+    assert!(o.energy < 0.01, "energy error {}", o.energy);
+}
+
+#[test]
+#[ignore = "B2 at dx = 1 mm with contact between bodies, for docs/verification.md (about 2 minutes)"]
+fn rings_separate_at_1_mm_with_contact() {
+    let o = run(0.001, CONTACT_AS, 3.6e-4, true);
+    report("dx 1 mm, contact, artificial stress, to 3.6e-4 s", &o);
+    assert!(o.momentum < 1e-12, "momentum {}", o.momentum);
+    assert!(o.left_velocity < -0.1 * U, "rebound: {}", o.left_velocity);
+    assert!(o.gap > 1.0, "the rings have separated: gap {} dx", o.gap);
+    // Without the artificial stress, meeting by contact: the tensile instability alone.
+    let no_as = Setup {
+        artificial: false,
+        ..CONTACT_AS
+    };
+    let o = run(0.001, no_as, 3.6e-4, true);
+    report("dx 1 mm, contact, no artificial stress, to 3.6e-4 s", &o);
+    assert!(o.momentum < 1e-12, "momentum {}", o.momentum);
+    // The same coarse run as the CI test, with the bodies bonded instead: for comparison.
+    let o = run(0.002, KERNEL_AS, 6.2e-4, true);
+    report(
+        "dx 2 mm, kernel (bonded), artificial stress, to 6.2e-4 s",
+        &o,
+    );
+    assert!(o.momentum < 1e-12, "momentum {}", o.momentum);
 }
 
 #[test]
 fn rings_conserve_momentum_and_stay_whole() {
-    let o = run(0.001, true, false, 5e-5);
+    let o = run(0.001, KERNEL_AS, 5e-5, false);
     eprintln!(
         "B2 dx 1 mm, artificial stress: {} particles, in-plane momentum error {:e}, max |v_z|/U {:.1e}, left ring velocity {:.1} m/s (started +{U}), isolated {}, spread {:.3}",
         o.particles, o.momentum, o.out_of_plane, o.left_velocity, o.isolated, o.spread
@@ -146,7 +277,12 @@ fn rings_without_artificial_stress() {
         (0.001, true, false),
         (0.001, true, true),
     ] {
-        let o = run(dx, artificial, corrected, 2e-4);
+        let setup = Setup {
+            artificial,
+            corrected,
+            contact: false,
+        };
+        let o = run(dx, setup, 2e-4, false);
         eprintln!(
             "B2 dx {dx}, artificial stress {artificial}, corrected {corrected}: {} particles, in-plane momentum error {:e}, max |v_z|/U {:.1e}, left ring velocity {:.1} m/s, isolated {}, spread {:.3}",
             o.particles, o.momentum, o.out_of_plane, o.left_velocity, o.isolated, o.spread

@@ -58,6 +58,25 @@ pub struct Scene {
     pub symmetry_planes: Vec<SymmetryPlane>,
 }
 
+impl Scene {
+    /// Which body the particle that prep placed at `p0` belongs to: 0 for the beam (and for a
+    /// particle no shape claims), `i + 1` for `bodies[i]`. Prep fills each shape with its own
+    /// lattice and refuses overlaps, so the initial position decides it; the solver keeps the
+    /// initial positions, so a restart finds the same bodies without anything stored per particle.
+    pub fn body_of(&self, p0: &[f64; 3]) -> u16 {
+        let tol = 1e-9 * self.numerics.dx;
+        if let Some(b) = &self.beam {
+            if b.outline().contains(p0, tol) {
+                return 0;
+            }
+        }
+        self.bodies
+            .iter()
+            .position(|body| body.shape.contains(p0, tol))
+            .map_or(0, |i| i as u16 + 1)
+    }
+}
+
 // ---------------------------------------------------------------- [model]
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -84,6 +103,19 @@ pub enum TensionDamage {
     /// Cracks close under compression: the tensile principal values of the effective stress
     /// are scaled by `phi_t`, the compressive ones kept (docs/model.md 9).
     Unilateral,
+}
+
+/// How particles of different bodies (the beam, each `[[bodies]]` entry) act on each other.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum BodyInteraction {
+    /// Through the same SPH sums as particles of one body (METHOD.md's default, LS-DYNA's
+    /// `CONT = 0`): the bodies are bonded where they touch.
+    #[default]
+    Kernel,
+    /// No SPH sums across bodies; particles of different bodies closer than dx repel by a
+    /// frictionless penalty force (LS-DYNA's `CONT = 1` with a contact; docs/model.md 17).
+    Contact,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -120,6 +152,8 @@ pub struct Model {
     pub artificial_stress: bool,
     pub artificial_stress_epsilon: f64,
     pub artificial_stress_n: f64,
+    /// How the beam and the bodies act on each other.
+    pub body_interaction: BodyInteraction,
 }
 
 impl Default for Model {
@@ -138,6 +172,7 @@ impl Default for Model {
             artificial_stress: false,
             artificial_stress_epsilon: 0.3,
             artificial_stress_n: 4.0,
+            body_interaction: BodyInteraction::Kernel,
         }
     }
 }
@@ -355,6 +390,16 @@ pub struct Beam {
     pub stirrups: Option<Stirrups>,
 }
 
+impl Beam {
+    /// The box the beam fills: mid-span at x = 0, mid-width at y = 0, the soffit at z = 0.
+    pub fn outline(&self) -> Shape {
+        Shape::Box {
+            min: [-0.5 * self.length, -0.5 * self.width, 0.0],
+            max: [0.5 * self.length, 0.5 * self.width, self.depth],
+        }
+    }
+}
+
 /// A straight longitudinal bar along the whole beam length.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -398,6 +443,14 @@ impl Axis {
             Axis::X => 0,
             Axis::Y => 1,
             Axis::Z => 2,
+        }
+    }
+    /// `(axial index, the two cross-section indices)` of a round shape along this axis.
+    pub fn frame(self) -> (usize, usize, usize) {
+        match self {
+            Axis::X => (0, 1, 2),
+            Axis::Y => (1, 2, 0),
+            Axis::Z => (2, 0, 1),
         }
     }
 }
@@ -450,6 +503,44 @@ pub enum Shape {
 }
 
 impl Shape {
+    /// True when `p` lies inside the shape, its boundary included within `tol`.
+    pub fn contains(&self, p: &[f64; 3], tol: f64) -> bool {
+        let t = tol;
+        match self {
+            Shape::Box { min, max } => (0..3).all(|k| p[k] >= min[k] - t && p[k] <= max[k] + t),
+            Shape::Sphere { centre, radius } => {
+                (0..3)
+                    .map(|k| (p[k] - centre[k]).powi(2))
+                    .sum::<f64>()
+                    .sqrt()
+                    <= radius + t
+            }
+            Shape::Cylinder {
+                centre,
+                radius,
+                length,
+                axis,
+            } => {
+                let (ax, u, v) = axis.frame();
+                let rr = ((p[u] - centre[u]).powi(2) + (p[v] - centre[v]).powi(2)).sqrt();
+                rr <= radius + t && (p[ax] - centre[ax]).abs() <= 0.5 * length + t
+            }
+            Shape::Ring {
+                centre,
+                inner_radius,
+                outer_radius,
+                thickness,
+                axis,
+            } => {
+                let (ax, u, v) = axis.frame();
+                let rr = ((p[u] - centre[u]).powi(2) + (p[v] - centre[v]).powi(2)).sqrt();
+                rr <= outer_radius + t
+                    && rr >= inner_radius - t
+                    && (p[ax] - centre[ax]).abs() <= 0.5 * thickness + t
+            }
+        }
+    }
+
     /// Axis-aligned bounding box `(min, max)`.
     pub fn bounds(&self) -> ([f64; 3], [f64; 3]) {
         match self {
@@ -638,5 +729,37 @@ mod shape_tests {
             radius: 1.0,
         };
         assert_eq!(s.bounds(), ([0.0; 3], [2.0; 3]));
+    }
+
+    /// The beam is body 0, `bodies[i]` body i + 1, a particle no shape claims body 0.
+    #[test]
+    fn body_of_names_the_shape_a_particle_was_placed_in() {
+        let text = r#"
+[numerics]
+dx = 0.01
+[materials.c]
+model = "elastic"
+density = 2350.0
+youngs_modulus = 2.05e10
+poisson_ratio = 0.17
+[beam]
+length = 1.0
+span = 0.8
+width = 0.1
+depth = 0.2
+material = "c"
+[[bodies]]
+material = "c"
+shape = { type = "box", min = [-0.05, -0.05, 0.2], max = [0.05, 0.05, 0.3] }
+[[bodies]]
+material = "c"
+shape = { type = "sphere", centre = [0.0, 0.0, 0.5], radius = 0.1 }
+"#;
+        let scene = super::Scene::from_toml_str(text, "t", &[]).unwrap();
+        assert_eq!(scene.body_of(&[0.4, 0.0, 0.005]), 0);
+        assert_eq!(scene.body_of(&[0.0, 0.0, 0.195]), 0);
+        assert_eq!(scene.body_of(&[0.0, 0.0, 0.205]), 1);
+        assert_eq!(scene.body_of(&[0.0, 0.09, 0.5]), 2);
+        assert_eq!(scene.body_of(&[2.0, 0.0, 0.0]), 0);
     }
 }

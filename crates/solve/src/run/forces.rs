@@ -48,6 +48,19 @@ impl Solver {
         if rebuild {
             self.nb.build(&ws.pos, &ws.h, n, skin);
         }
+        let bodies = !self.d.body.is_empty();
+        if bodies {
+            // Bodies meet by contact: their pairs leave the SPH lists for the contact lists.
+            fill(&mut ws.body, &self.d.body);
+            self.mirrors.extend_scalar(&mut ws.body);
+            ws.k_ext.clear();
+            ws.k_ext
+                .extend(st.mat.iter().map(|&m| self.d.k_contact[m as usize]));
+            self.mirrors.extend_scalar(&mut ws.k_ext);
+            if rebuild {
+                self.nb.split_bodies(&ws.body);
+            }
+        }
 
         // Pass 1: rates.
         ws.drho.resize(n, 0.0);
@@ -226,6 +239,7 @@ impl Solver {
             &self.d.held,
         );
         let has_contact = imp.is_some() || !sups.is_empty();
+        let (nb, pos_ext, k_ext, dx) = (&self.nb, &ws.pos, &ws.k_ext, self.d.dx);
         (st.acc.par_iter_mut(), ws.contact.par_iter_mut())
             .into_par_iter()
             .enumerate()
@@ -244,6 +258,24 @@ impl Solver {
                     let inv_m = 1.0 / st.mass[i];
                     for q in 0..3 {
                         a[q] += (c.from_impactor[q] + c.from_supports[q]) * inv_m;
+                    }
+                }
+                if bodies {
+                    let (f, e) = contact::bodies::particle(
+                        &pos_ext[i],
+                        k_ext[i],
+                        nb.across(i),
+                        pos_ext,
+                        k_ext,
+                        dx,
+                    );
+                    if !has_contact {
+                        *c = ParticleContact::default();
+                    }
+                    c.energy += e;
+                    let inv_m = 1.0 / st.mass[i];
+                    for q in 0..3 {
+                        a[q] += f[q] * inv_m;
                     }
                 }
                 for q in 0..3 {

@@ -38,6 +38,7 @@ use crate::{erosion, kernel, signals};
 use rayon::prelude::*;
 use rcsph_exchange::codec::{self, FileKind};
 use rcsph_exchange::frame::rundir;
+use rcsph_exchange::scene::BodyInteraction;
 use rcsph_exchange::tensor::{ddot, Sym6};
 use rcsph_exchange::{MaterialInstance, ParticleSet, Scene};
 use serde::{Deserialize, Serialize};
@@ -121,6 +122,9 @@ struct Derived {
     k_contact: Vec<f64>,
     /// Bit s: held down by support s.
     held: Vec<u8>,
+    /// Body of each particle (`Scene::body_of` its initial position) when bodies meet by
+    /// contact (`model.body_interaction = "contact"`); empty when they share the SPH sums.
+    body: Vec<u16>,
     /// Particles on the soffit at mid-span (METHOD.md section 8).
     midspan: Vec<usize>,
     midspan_z0: f64,
@@ -158,6 +162,9 @@ struct Workspace {
     work: Vec<f64>,
     diss: Vec<f64>,
     contact: Vec<ParticleContact>,
+    /// Body and penalty stiffness of reals and ghosts (only with contact between bodies).
+    body: Vec<u16>,
+    k_ext: Vec<f64>,
 }
 
 /// Sums of one force evaluation.

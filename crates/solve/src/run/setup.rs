@@ -106,6 +106,10 @@ impl Solver {
             .iter()
             .map(|p| contact::held_mask(&scene.supports, p, dx))
             .collect();
+        let body: Vec<u16> = match scene.model.body_interaction {
+            BodyInteraction::Kernel => Vec::new(),
+            BodyInteraction::Contact => state.pos0.iter().map(|p| scene.body_of(p)).collect(),
+        };
         let midspan: Vec<usize> = if scene.beam.is_some() {
             (0..state.len())
                 .filter(|&i| (state.pos0[i][0].powi(2) + state.pos0[i][2].powi(2)).sqrt() <= dx)
@@ -114,7 +118,7 @@ impl Solver {
             Vec::new()
         };
         let midspan_z0 = mean_z(&state.pos0, &midspan);
-        let has_contact = impactor.is_some() || !scene.supports.is_empty();
+        let has_contact = impactor.is_some() || !scene.supports.is_empty() || !body.is_empty();
         let dt_contact = if has_contact {
             (0..state.len())
                 .map(|i| 0.5 * (state.mass[i] / k_contact[state.mat[i] as usize]).sqrt())
@@ -145,6 +149,7 @@ impl Solver {
             sound,
             k_contact,
             held,
+            body,
             midspan,
             midspan_z0,
             dt_contact,

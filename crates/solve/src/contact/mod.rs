@@ -1,4 +1,5 @@
-//! Penalty contact with the rigid impactor and the supports (METHOD.md section 7).
+//! Penalty contact with the rigid impactor and the supports (METHOD.md section 7); contact
+//! between bodies of particles is [`bodies`].
 //!
 //! A particle is a cube of side dx; where it overlaps a rigid body by the depth `delta` it gets
 //! the normal force `kappa M_a dx delta` (M_a its P-wave modulus) and the body the opposite, so
@@ -7,6 +8,8 @@
 //! sideways reactions). Flat faces and the ends of a cylinder have edges: the depth is always
 //! that behind the nearest face, so a particle that comes round an edge is pushed out where it
 //! entered and the potential never jumps.
+
+pub mod bodies;
 
 use rcsph_exchange::scene::{self, ImpactorShape, SupportShape, SymmetryPlane, Uplift};
 use serde::{Deserialize, Serialize};
