@@ -67,17 +67,22 @@ struct Outcome {
     energy: f64,
 }
 
-/// Runs to `periods` times the contact time `2 L / c_P`.
-fn run(interaction: &str, dx: f64, alpha: f64, periods: f64) -> Outcome {
-    let sc = scene(&scene_text(interaction, dx, alpha));
+/// The two bars of `scene_text`, the left one at +v0, the right one at -v0.
+fn bars(sc: &rcsph_exchange::Scene, dx: f64) -> rcsph_exchange::ParticleSet {
     let w = 3.0 * dx;
-    let set = particle_set(
+    particle_set(
         sc.clone(),
         vec![
             Part::new(lattice([-L, 0.0, 0.0], [0.0, w, w], dx), "bar").velocity(|_| [V0, 0.0, 0.0]),
             Part::new(lattice([0.0, 0.0, 0.0], [L, w, w], dx), "bar").velocity(|_| [-V0, 0.0, 0.0]),
         ],
-    );
+    )
+}
+
+/// Runs to `periods` times the contact time `2 L / c_P`.
+fn run(interaction: &str, dx: f64, alpha: f64, periods: f64) -> Outcome {
+    let sc = scene(&scene_text(interaction, dx, alpha));
+    let set = bars(&sc, dx);
     let n = set.len();
     let mut s = Solver::new(&set, sc).unwrap();
     let left: Vec<bool> = (0..n).map(|i| s.state.pos0[i][0] < 0.0).collect();
@@ -183,14 +188,7 @@ fn contact_between_bodies_is_deterministic_and_restarts_exactly() {
     use rcsph_exchange::codec::{decode, encode, FileKind};
     let dx = 0.005;
     let sc = scene(&scene_text("contact", dx, 1.0));
-    let w = 3.0 * dx;
-    let set = particle_set(
-        sc.clone(),
-        vec![
-            Part::new(lattice([-L, 0.0, 0.0], [0.0, w, w], dx), "bar").velocity(|_| [V0, 0.0, 0.0]),
-            Part::new(lattice([0.0, 0.0, 0.0], [L, w, w], dx), "bar").velocity(|_| [-V0, 0.0, 0.0]),
-        ],
-    );
+    let set = bars(&sc, dx);
     let steps = 60;
     let on = |threads: usize, f: &(dyn Fn() -> Solver + Sync)| {
         rayon::ThreadPoolBuilder::new()
