@@ -225,3 +225,77 @@ fn contact_between_bodies_is_deterministic_and_restarts_exactly() {
     let moved = a.state.vel.iter().any(|v| v[0].abs() < 0.5 * V0);
     assert!(moved);
 }
+
+/// An impactor made of particles: with no rigid impactor and contact between bodies,
+/// `impact_force_n` is the downward contact force of the other bodies on the beam, so its
+/// impulse (the leapfrog's trapezoid over the steps) is the momentum the box loses, to
+/// round-off.
+#[test]
+fn a_box_of_particles_reports_its_impact_force_on_the_beam() {
+    let dx = 0.02;
+    let sc = scene(&format!(
+        r#"
+[model]
+average_velocity = false
+body_interaction = "contact"
+[numerics]
+dx = {dx}
+end_time = 1.0
+gravity = [0.0, 0.0, 0.0]
+[materials.c]
+model = "elastic"
+density = 2350.0
+youngs_modulus = 20.5e9
+poisson_ratio = 0.17
+[materials.s]
+model = "elastic"
+density = 7850.0
+youngs_modulus = 206e9
+poisson_ratio = 0.3
+[beam]
+length = 0.4
+span = 0.3
+width = 0.08
+depth = 0.08
+material = "c"
+[[bodies]]
+material = "s"
+shape = {{ type = "box", min = [-0.04, -0.04, 0.08], max = [0.04, 0.04, 0.16] }}
+"#
+    ));
+    let set = particle_set(
+        sc.clone(),
+        vec![
+            Part::new(lattice([-0.2, -0.04, 0.0], [0.2, 0.04, 0.08], dx), "c"),
+            Part::new(lattice([-0.04, -0.04, 0.08], [0.04, 0.04, 0.16], dx), "s")
+                .velocity(|_| [0.0, 0.0, -2.0]),
+        ],
+    );
+    let n = set.len();
+    let mut s = Solver::new(&set, sc).unwrap();
+    let is_box: Vec<bool> = (0..n).map(|i| s.state.pos0[i][2] > 0.08).collect();
+    let box_pz = |s: &Solver| -> f64 {
+        (0..n)
+            .filter(|&i| is_box[i])
+            .map(|i| s.state.mass[i] * s.state.vel[i][2])
+            .sum()
+    };
+    let p0 = box_pz(&s);
+    let (mut impulse, mut f_prev, mut peak) = (0.0, s.row().impact_force, 0.0f64);
+    for _ in 0..150 {
+        s.step();
+        let r = s.row();
+        impulse += 0.5 * r.dt * (f_prev + r.impact_force);
+        f_prev = r.impact_force;
+        peak = peak.max(r.impact_force);
+    }
+    let lost = box_pz(&s) - p0;
+    eprintln!(
+        "box of particles: peak impact force {peak:.4e} N, impulse {impulse:.6e} N s, box momentum gained {lost:.6e} N s"
+    );
+    assert!(peak > 0.0 && impulse > 0.1 * p0.abs(), "the box has struck");
+    assert!(
+        (impulse - lost).abs() < 1e-9 * p0.abs(),
+        "impulse {impulse} against momentum {lost}"
+    );
+}

@@ -159,6 +159,8 @@ pub struct ParticleContact {
     pub from_impactor: [f64; 3],
     /// Force on the particle from all supports.
     pub from_supports: [f64; 3],
+    /// Force on the particle from particles of other bodies (contact between bodies).
+    pub from_bodies: [f64; 3],
     /// Penalty energy `k delta^2 / 2` stored in its contacts.
     pub energy: f64,
 }

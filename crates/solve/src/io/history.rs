@@ -3,7 +3,9 @@
 //! Numbers are written with Rust's shortest round-trip formatting (`{:e}`), so the file holds the
 //! exact values and two runs can be compared byte for byte. Signs: `impactor_pos_m` is the height
 //! of the impactor's lowest point and `impactor_vel_mps` its vertical velocity (both z up);
-//! `impact_force_n` is the force of the particles on the impactor, upward positive;
+//! `impact_force_n` is the force of the particles on the impactor, upward positive (with no
+//! rigid impactor and `model.body_interaction = "contact"`, the downward contact force of the
+//! other bodies on the beam: the same force for an impactor made of particles);
 //! `support_force_n` the vertical reaction of the supports on the particles, upward positive;
 //! `midspan_disp_m` is positive downward (METHOD.md section 8). With symmetry planes, forces,
 //! energies and momenta are those of the modelled part.

@@ -273,6 +273,7 @@ impl Solver {
                         *c = ParticleContact::default();
                     }
                     c.energy += e;
+                    c.from_bodies = f;
                     let inv_m = 1.0 / st.mass[i];
                     for q in 0..3 {
                         a[q] += f[q] * inv_m;
@@ -283,9 +284,15 @@ impl Solver {
                 }
             });
         let mut t = Totals::default();
+        // Without a rigid impactor, the impact force is what the other bodies press on the
+        // beam (body 0) with, when they meet it by contact.
+        let body_impact = bodies && self.impactor.is_none();
         for i in 0..n {
             let c = &ws.contact[i];
             t.impact_force -= c.from_impactor[2];
+            if body_impact && self.d.body[i] == 0 {
+                t.impact_force -= c.from_bodies[2];
+            }
             t.support_force += c.from_supports[2];
             t.contact_energy += c.energy;
             t.viscous_power += ws.visc[i][0];
