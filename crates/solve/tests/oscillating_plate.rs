@@ -18,6 +18,10 @@ const H: f64 = 0.02;
 const T_THEORY: f64 = 0.2541;
 
 fn scene_text(dx: f64, artificial: bool, corrected: bool) -> String {
+    scene_text_eta(dx, artificial, corrected, 1.3)
+}
+
+fn scene_text_eta(dx: f64, artificial: bool, corrected: bool, eta: f64) -> String {
     format!(
         r#"
 [model]
@@ -26,6 +30,7 @@ artificial_stress = {artificial}
 [numerics]
 kernel_correction = {corrected}
 dx = {dx}
+eta = {eta}
 end_time = 1.0
 gravity = [0.0, 0.0, 0.0]
 [materials.plate]
@@ -67,7 +72,19 @@ fn mode_velocity(x: f64, vf: f64) -> f64 {
 /// Period from the tip history: 4x the first zero of the tip velocity (a quarter period) and, when
 /// `half` is set, 2x the return of the tip displacement to zero (half a period).
 fn period(dx: f64, artificial: bool, corrected: bool, half: bool, vf: f64) -> (f64, Option<f64>) {
-    let sc = scene(&scene_text(dx, artificial, corrected));
+    period_eta(dx, artificial, corrected, half, vf, 1.3)
+}
+
+/// [`period`] at smoothing length `eta dx`.
+fn period_eta(
+    dx: f64,
+    artificial: bool,
+    corrected: bool,
+    half: bool,
+    vf: f64,
+    eta: f64,
+) -> (f64, Option<f64>) {
+    let sc = scene(&scene_text_eta(dx, artificial, corrected, eta));
     // Whole lattice cells from the clamp to the tip, so that the free length is exactly L.
     let clamp = (0.05 / dx - 1e-9).ceil() * dx;
     let pts = lattice([-clamp, 0.0, -0.5 * H], [L, 3.0 * dx, 0.5 * H], dx);
@@ -244,6 +261,18 @@ fn period_convergence() {
         eprintln!(
             "B1 H/dx = 10, corrected, artificial stress {artificial}, V_f = 0.01: T = {tq:.4} s \
              ({:.4} of theory)",
+            tq / T_THEORY
+        );
+    }
+}
+
+#[test]
+#[ignore = "the corrected period at H/dx = 10 against eta, for docs/verification.md; ~1 min"]
+fn corrected_period_against_eta() {
+    for eta in [1.1, 1.2, 1.3, 1.5] {
+        let (tq, _) = period_eta(H / 10.0, false, true, false, 1e-5, eta);
+        eprintln!(
+            "B1 H/dx = 10, corrected, V_f = 1e-5, eta {eta}: T = {tq:.4} s ({:.4} of theory)",
             tq / T_THEORY
         );
     }
