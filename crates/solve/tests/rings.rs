@@ -20,6 +20,8 @@ struct Setup {
     artificial: bool,
     corrected: bool,
     contact: bool,
+    /// `model.plane_strain = "z"`: nothing moves along z (docs/model.md 18).
+    plane_strain: bool,
 }
 
 fn scene_text(dx: f64, s: Setup) -> String {
@@ -27,14 +29,21 @@ fn scene_text(dx: f64, s: Setup) -> String {
         artificial,
         corrected,
         contact,
+        plane_strain,
     } = s;
     let interaction = if contact { "contact" } else { "kernel" };
+    let plane_strain = if plane_strain {
+        "plane_strain = \"z\""
+    } else {
+        ""
+    };
     format!(
         r#"
 [model]
 average_velocity = false
 body_interaction = "{interaction}"
 artificial_stress = {artificial}
+{plane_strain}
 [numerics]
 kernel_correction = {corrected}
 dx = {dx}
@@ -188,17 +197,19 @@ const KERNEL_AS: Setup = Setup {
     artificial: true,
     corrected: false,
     contact: false,
+    plane_strain: false,
 };
 
 const CONTACT_AS: Setup = Setup {
     artificial: true,
     corrected: false,
     contact: true,
+    plane_strain: false,
 };
 
 fn report(label: &str, o: &Outcome) {
     eprintln!(
-        "B2 {label}: {} particles, in-plane momentum error {:e}, max |v_z|/U {:.1e}, left ring velocity {:+.1} m/s (started +{U}), isolated {}, spread {:.3}, worst energy error {:.2e}, gap {:.2} dx",
+        "B2 {label}: {} particles, in-plane momentum error {:e}, max |v_z|/U {:.1e}, left ring velocity {:+.1} m/s (started +{U}), isolated {}, spread {:.3}, worst energy error {:.2e}, gap {:.3} dx",
         o.particles, o.momentum, o.out_of_plane, o.left_velocity, o.isolated, o.spread, o.energy, o.gap
     );
 }
@@ -222,13 +233,47 @@ fn rings_rebound_when_they_meet_by_contact() {
     assert!(o.energy < 0.01, "energy error {}", o.energy);
 }
 
+/// With plane strain across the slab (docs/model.md 18) nothing can leave it, so the 2 mm
+/// rings run on to 8e-4 s (they part at about 7.5e-4 s and bump again as their shapes ring)
+/// with momentum to round-off, where without it the out-of-plane growth had cost 4e-3.
 #[test]
-#[ignore = "B2 at dx = 1 mm with contact between bodies, for docs/verification.md (about 2 minutes)"]
+fn plane_strain_rings_part_and_keep_momentum_to_round_off() {
+    let setup = Setup {
+        plane_strain: true,
+        ..CONTACT_AS
+    };
+    let o = run(0.002, setup, 8e-4, false);
+    report(
+        "dx 2 mm, contact, artificial stress, plane strain, to 8e-4 s",
+        &o,
+    );
+    assert_eq!(o.out_of_plane, 0.0, "nothing moves along z");
+    assert!(o.momentum < 1e-12, "momentum {}", o.momentum);
+    assert!(o.left_velocity < -0.1 * U, "rebound: {}", o.left_velocity);
+    assert_eq!(o.isolated, 0, "no particle torn off");
+    assert!(o.energy < 0.01, "energy error {}", o.energy);
+}
+
+#[test]
+#[ignore = "B2 at dx = 1 mm with contact between bodies, for docs/verification.md (about 8 minutes)"]
 fn rings_separate_at_1_mm_with_contact() {
     let o = run(0.001, CONTACT_AS, 3.6e-4, true);
     report("dx 1 mm, contact, artificial stress, to 3.6e-4 s", &o);
     assert!(o.momentum < 1e-12, "momentum {}", o.momentum);
     assert!(o.left_velocity < -0.1 * U, "rebound: {}", o.left_velocity);
+    assert!(o.gap > 1.0, "the rings have separated: gap {} dx", o.gap);
+    // Plane strain (docs/model.md 18): the same rings run on to 8e-4 s with nothing leaving
+    // the slab.
+    let ps = Setup {
+        plane_strain: true,
+        ..CONTACT_AS
+    };
+    let o = run(0.001, ps, 8e-4, false);
+    report(
+        "dx 1 mm, contact, artificial stress, plane strain, to 8e-4 s",
+        &o,
+    );
+    assert!(o.momentum < 1e-12, "momentum {}", o.momentum);
     assert!(o.gap > 1.0, "the rings have separated: gap {} dx", o.gap);
     // Without the artificial stress, meeting by contact: the tensile instability alone.
     let no_as = Setup {
@@ -281,6 +326,7 @@ fn rings_without_artificial_stress() {
             artificial,
             corrected,
             contact: false,
+            plane_strain: false,
         };
         let o = run(dx, setup, 2e-4, false);
         eprintln!(

@@ -154,6 +154,10 @@ pub struct Model {
     pub artificial_stress_n: f64,
     /// How the beam and the bodies act on each other.
     pub body_interaction: BodyInteraction,
+    /// Plane strain across this axis: no particle moves along it. For a slab between two
+    /// symmetry planes on the axis (docs/model.md 18).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub plane_strain: Option<Axis>,
 }
 
 impl Default for Model {
@@ -173,6 +177,7 @@ impl Default for Model {
             artificial_stress_epsilon: 0.3,
             artificial_stress_n: 4.0,
             body_interaction: BodyInteraction::Kernel,
+            plane_strain: None,
         }
     }
 }

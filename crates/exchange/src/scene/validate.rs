@@ -6,7 +6,7 @@
 //! spells it: `beam.bars[0].z`), the value and the valid range. Checks that need the lattice
 //! itself (bars sharing particles, particles on a symmetry plane) live in `rcsph-prep`.
 
-use super::{load::SceneError, Beam, Body, MaterialSpec, Scene, Shape, SupportShape};
+use super::{load::SceneError, Beam, Body, MaterialSpec, Scene, Shape, Side, SupportShape};
 
 /// More particles than this is almost surely a typo in `numerics.dx` (and would exhaust memory).
 pub const MAX_PARTICLES: f64 = 5.0e7;
@@ -174,7 +174,20 @@ impl Checker<'_> {
             "model.artificial_stress_epsilon",
             m.artificial_stress_epsilon,
         )?;
-        self.positive("model.artificial_stress_n", m.artificial_stress_n)
+        self.positive("model.artificial_stress_n", m.artificial_stress_n)?;
+        if let Some(axis) = m.plane_strain {
+            let planes = self.scene.symmetry_planes.iter().filter(|p| p.axis == axis);
+            let sides: Vec<_> = planes.map(|p| p.keep).collect();
+            if !(sides.contains(&Side::Positive) && sides.contains(&Side::Negative)) {
+                return Err(self.err(
+                    "model.plane_strain",
+                    format!("\"{}\"", ["x", "y", "z"][axis.index()]),
+                    "plane strain needs a slab: two [[symmetry_planes]] on that axis, one keeping \
+                     the positive and one the negative side",
+                ));
+            }
+        }
+        Ok(())
     }
 
     fn materials(&self) -> R {

@@ -283,6 +283,14 @@ impl Solver {
                     a[q] += g[q];
                 }
             });
+        if let Some(axis) = self.scene.model.plane_strain {
+            // Plane strain: nothing moves along the axis (docs/model.md 18).
+            let k = axis.index();
+            for (a, x) in st.acc.iter_mut().zip(st.xsph.iter_mut()) {
+                a[k] = 0.0;
+                x[k] = 0.0;
+            }
+        }
         let mut t = Totals::default();
         // Without a rigid impactor, the impact force is what the other bodies press on the
         // beam (body 0) with, when they meet it by contact.

@@ -20,7 +20,12 @@ impl Solver {
             .collect();
         let h0 = scene.numerics.eta * scene.numerics.dx;
         let order = cell_order(&set.position, kernel::SUPPORT * h0);
-        let state = State::from_particles(set, &order, h0, &materials);
+        let mut state = State::from_particles(set, &order, h0, &materials);
+        if let Some(axis) = scene.model.plane_strain {
+            for v in &mut state.vel {
+                v[axis.index()] = 0.0;
+            }
+        }
         let impactor = match &scene.impactor {
             None => None,
             Some(s) => {
