@@ -27,8 +27,12 @@ pub fn correction(m: &[f64; 9]) -> [f64; 9] {
     let mat = Matrix3::from_row_slice(m);
     // M is symmetric up to round-off; symmetrise so that the eigenvalue test is well posed.
     let sym = (mat + mat.transpose()) * 0.5;
-    let eig = sym.symmetric_eigenvalues();
-    if eig.min() < MIN_EIGENVALUE {
+    // Every eigenvalue is above the bound exactly when `M - bound I` is positive definite, which
+    // a Cholesky factorisation tells at a fraction of an eigen-solve's cost.
+    if (sym - Matrix3::identity() * MIN_EIGENVALUE)
+        .cholesky()
+        .is_none()
+    {
         return IDENTITY;
     }
     match sym.try_inverse() {
@@ -88,6 +92,19 @@ pub fn acceleration(m_b: f64, pa: &[f64; 9], pb: &[f64; 9], pi: f64, grad: &[f64
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The Cholesky test agrees with the eigenvalue bound: just above it the correction
+    /// applies, just below it (in any direction) the particle keeps the plain gradient.
+    #[test]
+    fn fallback_is_the_eigenvalue_bound() {
+        let rot = Matrix3::new(0.36, 0.48, -0.8, -0.8, 0.6, 0.0, 0.48, 0.64, 0.6);
+        for (low, applies) in [(0.1001, true), (0.0999, false), (0.5, true), (-0.2, false)] {
+            let d = Matrix3::from_diagonal(&nalgebra::Vector3::new(1.0, 0.7, low));
+            let m = rot * d * rot.transpose();
+            let b = correction(&row_major(&m));
+            assert_eq!(b != IDENTITY, applies, "smallest eigenvalue {low}");
+        }
+    }
 
     #[test]
     fn inverse_of_a_face_moment_and_fallback_for_a_line() {
