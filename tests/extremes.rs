@@ -154,6 +154,21 @@ extreme_test!(
     Some(0.001)
 );
 
+// An impactor made of particles meeting the beam by contact between bodies (docs/model.md 17),
+// at the suite's speed and at 50 m/s.
+extreme_test!(
+    particle_impactor_by_contact,
+    "small-beam-particle-impactor.toml",
+    [],
+    None
+);
+extreme_test!(
+    particle_impactor_by_contact_at_50_mps,
+    "small-beam-particle-impactor-50.toml",
+    [],
+    Some(0.001)
+);
+
 /// A long free vibration: 10 periods of a free-free bar's first longitudinal mode. The energy
 /// balance drifts less than 2%, and the kinetic energy passes through its minimum twice a period.
 #[test]
