@@ -110,6 +110,25 @@ pub fn render(p: &Prepared) -> String {
             let _ = writeln!(w, "  {:<24} {n:>9}", t.name());
         }
     }
+    if sc.model.body_interaction == rcsph_exchange::scene::BodyInteraction::Contact {
+        // The bodies the solver will keep apart by contact (docs/model.md 17).
+        let mut count = vec![0usize; sc.bodies.len() + 1];
+        for p in &set.position {
+            count[sc.body_of(p) as usize] += 1;
+        }
+        let _ = writeln!(w, "bodies (kept), meeting by contact:");
+        if sc.beam.is_some() || count[0] > 0 {
+            let _ = writeln!(w, "  {:<24} {:>9}", "beam", count[0]);
+        }
+        for (i, b) in sc.bodies.iter().enumerate() {
+            let name = if b.name.is_empty() {
+                format!("bodies[{i}]")
+            } else {
+                format!("bodies[{i}] \"{}\"", b.name)
+            };
+            let _ = writeln!(w, "  {name:<24} {:>9}", count[i + 1]);
+        }
+    }
     let _ = writeln!(
         w,
         "mass: full model {} against the nominal {} ({}); kept {}",

@@ -165,3 +165,37 @@ fn verification_bodies_have_their_initial_velocities() {
     assert!((0..bar.len())
         .all(|i| (bar.tag[i] == Tag::Clamped) == (bar.velocity[i] == [1.0, 0.0, 0.0])));
 }
+
+/// With contact between bodies the summary counts the particles of each body the solver keeps
+/// apart (`Scene::body_of`): the half beam and the half of the steel box above it.
+#[test]
+fn summary_counts_the_bodies_that_meet_by_contact() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../tests/scenes/small-beam-particle-impactor.toml");
+    let s = Scene::from_file(&path, &[]).unwrap();
+    let p = rcsph_prep::prepare(&s, "small-beam-particle-impactor.toml").unwrap();
+    let text = rcsph_prep::summary::render(&p);
+    // 1.0 x 0.1 x 0.1 m at dx = 20 mm, half kept: 25 x 5 x 5; the box 2 x 5 x 40 of 4 x 5 x 40.
+    assert!(
+        text.contains("bodies (kept), meeting by contact:"),
+        "{text}"
+    );
+    assert!(
+        text.contains(&format!("  {:<24} {:>9}", "beam", 625)),
+        "{text}"
+    );
+    assert!(
+        text.contains(&format!("  {:<24} {:>9}", "bodies[0] \"impactor\"", 400)),
+        "{text}"
+    );
+    let bodies: Vec<u16> = p
+        .set
+        .position
+        .iter()
+        .map(|x| p.set.scene.body_of(x))
+        .collect();
+    assert!(bodies
+        .iter()
+        .zip(&p.set.tag)
+        .all(|(&b, &t)| (b == 1) == (t == Tag::Body)));
+}
