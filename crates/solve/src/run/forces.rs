@@ -49,17 +49,16 @@ impl Solver {
             self.nb.build(&ws.pos, &ws.h, n, skin);
         }
         let bodies = !self.d.body.is_empty();
-        if bodies {
-            // Bodies meet by contact: their pairs leave the SPH lists for the contact lists.
+        if bodies && rebuild {
+            // Bodies meet by contact: their pairs leave the SPH lists for the contact lists. The
+            // ghost set changes only here, so the bodies and stiffnesses of reals and ghosts too.
             fill(&mut ws.body, &self.d.body);
             self.mirrors.extend_scalar(&mut ws.body);
             ws.k_ext.clear();
             ws.k_ext
                 .extend(st.mat.iter().map(|&m| self.d.k_contact[m as usize]));
             self.mirrors.extend_scalar(&mut ws.k_ext);
-            if rebuild {
-                self.nb.split_bodies(&ws.body);
-            }
+            self.nb.split_bodies(&ws.body);
         }
 
         // Pass 1: rates.

@@ -20,12 +20,7 @@ impl Solver {
             .collect();
         let h0 = scene.numerics.eta * scene.numerics.dx;
         let order = cell_order(&set.position, kernel::SUPPORT * h0);
-        let mut state = State::from_particles(set, &order, h0, &materials);
-        if let Some(axis) = scene.model.plane_strain {
-            for v in &mut state.vel {
-                v[axis.index()] = 0.0;
-            }
-        }
+        let state = State::from_particles(set, &order, h0, &materials);
         let impactor = match &scene.impactor {
             None => None,
             Some(s) => {
@@ -94,9 +89,16 @@ impl Solver {
         scene: Scene,
         instances: Vec<MaterialInstance>,
         materials: Vec<Box<dyn Material>>,
-        state: State,
+        mut state: State,
         impactor: Option<Impactor>,
     ) -> Result<Solver, RunError> {
+        if let Some(axis) = scene.model.plane_strain {
+            // Nothing moves along the axis (docs/model.md 18): also after a restart that turns
+            // plane strain on; the forces along it are zeroed at every evaluation.
+            for v in &mut state.vel {
+                v[axis.index()] = 0.0;
+            }
+        }
         let dx = scene.numerics.dx;
         let sound: Vec<f64> = materials
             .iter()
