@@ -511,6 +511,12 @@ impl Shape {
     /// True when `p` lies inside the shape, its boundary included within `tol`.
     pub fn contains(&self, p: &[f64; 3], tol: f64) -> bool {
         let t = tol;
+        // Distance from a round shape's axis and from its mid-plane along the axis.
+        let polar = |centre: &[f64; 3], axis: Axis| {
+            let (ax, u, v) = axis.frame();
+            let rr = ((p[u] - centre[u]).powi(2) + (p[v] - centre[v]).powi(2)).sqrt();
+            (rr, (p[ax] - centre[ax]).abs())
+        };
         match self {
             Shape::Box { min, max } => (0..3).all(|k| p[k] >= min[k] - t && p[k] <= max[k] + t),
             Shape::Sphere { centre, radius } => {
@@ -526,9 +532,8 @@ impl Shape {
                 length,
                 axis,
             } => {
-                let (ax, u, v) = axis.frame();
-                let rr = ((p[u] - centre[u]).powi(2) + (p[v] - centre[v]).powi(2)).sqrt();
-                rr <= radius + t && (p[ax] - centre[ax]).abs() <= 0.5 * length + t
+                let (rr, along) = polar(centre, *axis);
+                rr <= radius + t && along <= 0.5 * length + t
             }
             Shape::Ring {
                 centre,
@@ -537,11 +542,8 @@ impl Shape {
                 thickness,
                 axis,
             } => {
-                let (ax, u, v) = axis.frame();
-                let rr = ((p[u] - centre[u]).powi(2) + (p[v] - centre[v]).powi(2)).sqrt();
-                rr <= outer_radius + t
-                    && rr >= inner_radius - t
-                    && (p[ax] - centre[ax]).abs() <= 0.5 * thickness + t
+                let (rr, along) = polar(centre, *axis);
+                rr <= outer_radius + t && rr >= inner_radius - t && along <= 0.5 * thickness + t
             }
         }
     }
