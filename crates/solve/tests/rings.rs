@@ -154,10 +154,9 @@ fn run(dx: f64, setup: Setup, end: f64, trace: bool) -> Outcome {
         worst = worst.max(p / scale);
         assert!(r.energy_error.is_finite());
     }
-    let (mut m, mut mv, mut mx) = (0.0, 0.0, [0.0; 2]);
+    let (mut m, mut mx) = (0.0, [0.0; 2]);
     for i in (0..n).filter(|&i| left[i]) {
         m += s.state.mass[i];
-        mv += s.state.mass[i] * s.state.vel[i][0];
         mx[0] += s.state.mass[i] * s.state.pos[i][0];
         mx[1] += s.state.mass[i] * s.state.pos[i][1];
     }
@@ -184,7 +183,7 @@ fn run(dx: f64, setup: Setup, end: f64, trace: bool) -> Outcome {
     Outcome {
         momentum: worst,
         out_of_plane,
-        left_velocity: mv / m,
+        left_velocity: left_velocity(&s),
         isolated,
         spread,
         particles: n,
@@ -235,7 +234,8 @@ fn rings_rebound_when_they_meet_by_contact() {
 
 /// With plane strain across the slab (docs/model.md 18) nothing can leave it, so the 2 mm
 /// rings run on to 8e-4 s (they part at about 7.5e-4 s and bump again as their shapes ring)
-/// with momentum to round-off, where without it the out-of-plane growth had cost 4e-3.
+/// with momentum to round-off, where without it the out-of-plane growth costs 4e-3 (the ignored
+/// `rings_to_8e_4_s_without_plane_strain`).
 #[test]
 fn plane_strain_rings_part_and_keep_momentum_to_round_off() {
     let setup = Setup {
@@ -252,6 +252,21 @@ fn plane_strain_rings_part_and_keep_momentum_to_round_off() {
     assert!(o.left_velocity < -0.1 * U, "rebound: {}", o.left_velocity);
     assert_eq!(o.isolated, 0, "no particle torn off");
     assert!(o.energy < 0.01, "energy error {}", o.energy);
+}
+
+#[test]
+#[ignore = "B2 with contact to 8e-4 s without plane strain, for docs/verification.md (about 5 minutes)"]
+fn rings_to_8e_4_s_without_plane_strain() {
+    // What plane strain removes: the out-of-plane growth of the 3-layer slab, until particles
+    // leave it and the mirror planes stop conserving the in-plane momentum.
+    for dx in [0.002, 0.001] {
+        let o = run(dx, CONTACT_AS, 8e-4, false);
+        report(
+            &format!("dx {dx}, contact, artificial stress, to 8e-4 s"),
+            &o,
+        );
+        assert!(o.left_velocity < -0.1 * U, "rebound: {}", o.left_velocity);
+    }
 }
 
 #[test]
