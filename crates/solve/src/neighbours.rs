@@ -33,6 +33,8 @@ pub struct Neighbours {
     /// Positions of the real particles at the last build, and the skin of that build.
     ref_pos: Vec<[f64; 3]>,
     skin: f64,
+    /// Coordinates for the grid's bulk box (reused between builds).
+    scratch: Vec<f64>,
 }
 
 /// A uniform grid over a bounding box.
@@ -43,39 +45,95 @@ struct Grid {
     dims: [usize; 3],
 }
 
-impl Grid {
-    /// Cells of side at least `min_cell` covering `pos`, coarsened when far-flung particles would
-    /// make more than a few cells per particle.
-    fn cover(pos: &[[f64; 3]], min_cell: f64) -> Grid {
-        let mut lo = [f64::INFINITY; 3];
-        let mut hi = [f64::NEG_INFINITY; 3];
-        for p in pos {
-            for k in 0..3 {
+/// The box of the finite positions (a non-finite one is left to the solver's guard); the
+/// origin's point when there are none.
+fn bounding_box(pos: &[[f64; 3]]) -> ([f64; 3], [f64; 3]) {
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for p in pos {
+        for k in 0..3 {
+            if p[k].is_finite() {
                 lo[k] = lo[k].min(p[k]);
                 hi[k] = hi[k].max(p[k]);
             }
         }
-        if pos.is_empty() {
-            lo = [0.0; 3];
-            hi = [0.0; 3];
+    }
+    for k in 0..3 {
+        if lo[k] > hi[k] {
+            (lo[k], hi[k]) = (0.0, 0.0);
         }
+    }
+    (lo, hi)
+}
+
+impl Grid {
+    /// Cells of side `min_cell` over the box of `pos`; when a few far-flung particles (debris)
+    /// would make that more than a few cells per particle, over the box of the bulk instead, with
+    /// the outliers in the edge cells; only when the bulk itself is that sparse, coarser cells.
+    /// `scratch` is reused between builds.
+    fn cover(pos: &[[f64; 3]], min_cell: f64, scratch: &mut Vec<f64>) -> Grid {
         let max_cells = 4 * pos.len() + 64;
+        let (lo, hi) = bounding_box(pos);
+        if let Some(g) = Grid::fit(lo, hi, min_cell, max_cells) {
+            return g;
+        }
+        // Trim the k lowest and k highest coordinates on each axis. Clamping a particle into
+        // the grid (`coords`) moves each of its cell coordinates towards the grid, never apart
+        // from those of a particle within one cell of it, so the 27-cell scan still finds every
+        // candidate: the lists are unchanged, only cheaper to find.
+        let n = pos.len();
+        for k in [n / 1000, n / 100, n / 10] {
+            if k == 0 {
+                continue;
+            }
+            let (mut tlo, mut thi) = ([0.0; 3], [0.0; 3]);
+            for a in 0..3 {
+                scratch.clear();
+                scratch.extend(pos.iter().map(|p| p[a]).filter(|x| x.is_finite()));
+                if scratch.len() <= 2 * k {
+                    return Grid::coarsened(lo, hi, min_cell, max_cells);
+                }
+                let m = scratch.len();
+                tlo[a] = *scratch.select_nth_unstable_by(k, f64::total_cmp).1;
+                thi[a] = *scratch.select_nth_unstable_by(m - 1 - k, f64::total_cmp).1;
+            }
+            if let Some(g) = Grid::fit(tlo, thi, min_cell, max_cells) {
+                return g;
+            }
+        }
+        Grid::coarsened(lo, hi, min_cell, max_cells)
+    }
+
+    /// Cells of side `cell` over `[lo, hi]`, unless that makes more than `max_cells`.
+    fn fit(lo: [f64; 3], hi: [f64; 3], cell: f64, max_cells: usize) -> Option<Grid> {
+        let dims = [0, 1, 2].map(|k| ((hi[k] - lo[k]) / cell).floor() as usize + 1);
+        let fits = dims
+            .iter()
+            .try_fold(1usize, |a, &d| a.checked_mul(d))
+            .is_some_and(|c| c <= max_cells);
+        fits.then(|| Grid {
+            origin: lo,
+            inv_cell: 1.0 / cell,
+            dims,
+        })
+    }
+
+    /// The finest cells, from `min_cell` up by factors of 1.5, that cover `[lo, hi]` in at most
+    /// `max_cells`.
+    fn coarsened(lo: [f64; 3], hi: [f64; 3], min_cell: f64, max_cells: usize) -> Grid {
         let mut cell = min_cell;
         loop {
-            let dims = [0, 1, 2].map(|k| ((hi[k] - lo[k]) / cell).floor() as usize + 1);
-            if dims.iter().product::<usize>() <= max_cells {
-                return Grid {
-                    origin: lo,
-                    inv_cell: 1.0 / cell,
-                    dims,
-                };
+            if let Some(g) = Grid::fit(lo, hi, cell, max_cells) {
+                return g;
             }
             cell *= 1.5;
         }
     }
+
     #[inline]
     fn coords(&self, p: &[f64; 3]) -> [usize; 3] {
         [0, 1, 2]
+            // `as` saturates: a particle below the grid (an outlier) lands in cell 0.
             .map(|k| (((p[k] - self.origin[k]) * self.inv_cell) as usize).min(self.dims[k] - 1))
     }
     #[inline]
@@ -90,7 +148,7 @@ impl Grid {
 /// The permutation that sorts particles by cell (cells of side `cell`), stable in index order:
 /// neighbours then sit close in memory.
 pub fn cell_order(pos: &[[f64; 3]], cell: f64) -> Vec<usize> {
-    let g = Grid::cover(pos, cell);
+    let g = Grid::cover(pos, cell, &mut Vec::new());
     let mut order: Vec<usize> = (0..pos.len()).collect();
     order.sort_by_key(|&i| g.linear(g.coords(&pos[i])));
     order
@@ -123,7 +181,7 @@ impl Neighbours {
     /// `|x_ij| < h_i + h_j + skin`, where `h_i + h_j` is the support `2 h_ab` of the pair.
     pub fn build(&mut self, pos: &[[f64; 3]], h: &[f64], n_real: usize, skin: f64) {
         let h_max = h.iter().fold(0.0f64, |a, &b| a.max(b));
-        let grid = Grid::cover(pos, SUPPORT * h_max + skin);
+        let grid = Grid::cover(pos, SUPPORT * h_max + skin, &mut self.scratch);
         self.skin = skin;
         self.cross_count.clear();
         self.ref_pos.clear();
@@ -358,5 +416,53 @@ mod tests {
         nb.build(&pos, &h, n_real, 0.1);
         assert_eq!(nb.of(0), &before[0][..]);
         assert!(nb.across(0).is_empty());
+    }
+    /// A few particles thrown far out (debris) neither coarsen the cells of the bulk nor lose a
+    /// pair: two clusters a kilometre off on either side, each a group of mutual neighbours, are
+    /// clamped into the edge cells and still found, and the lattice keeps cells of the support.
+    #[test]
+    fn far_flung_particles_keep_fine_cells_and_every_pair() {
+        let mut pos = Vec::new();
+        for i in 0..20 {
+            for j in 0..20 {
+                for k in 0..10 {
+                    pos.push([i as f64, j as f64, k as f64]);
+                }
+            }
+        }
+        for c in [[1.0e3, 3.0, 2.0], [-2.0e3, -5.0e2, 7.0e2]] {
+            for d in 0..3 {
+                pos.push([c[0] + 0.5 * d as f64, c[1], c[2] + 0.25 * d as f64]);
+            }
+        }
+        let h = vec![0.7; pos.len()];
+        let g = Grid::cover(&pos, 1.4, &mut Vec::new());
+        assert_eq!(g.inv_cell, 1.0 / 1.4, "cells of the support, not coarsened");
+        assert!(g.n_cells() <= 4 * pos.len() + 64);
+        let mut nb = Neighbours::default();
+        nb.build(&pos, &h, pos.len(), 0.0);
+        for i in 0..pos.len() {
+            let want: Vec<u32> = (0..pos.len())
+                .filter(|&j| j != i)
+                .filter(|&j| {
+                    let d: f64 = (0..3).map(|k| (pos[i][k] - pos[j][k]).powi(2)).sum();
+                    d < (h[i] + h[j]).powi(2)
+                })
+                .map(|j| j as u32)
+                .collect();
+            assert_eq!(nb.of(i), &want[..], "particle {i}");
+        }
+        let n = pos.len();
+        assert_eq!(
+            nb.of(n - 1),
+            &[n as u32 - 3, n as u32 - 2],
+            "the far cluster's pairs"
+        );
+        // Without the lattice, the sparse set still gets a grid (coarsened) and its pairs.
+        let sparse = &pos[4000..];
+        let g = Grid::cover(sparse, 1.4, &mut Vec::new());
+        assert!(g.n_cells() <= 4 * sparse.len() + 64);
+        nb.build(sparse, &h[4000..], sparse.len(), 0.0);
+        assert_eq!(nb.of(0), &[1, 2]);
     }
 }
