@@ -83,3 +83,85 @@ fn eroded_particles_keep_mass_and_momentum_and_lose_stress() {
     // The struck face erodes first and is still pushed by the impactor: the impactor has slowed.
     assert!(s.row().impactor_vel > -20.0);
 }
+
+/// A particle whose density falls below a fifth of its material's (docs/model.md 19) is torn
+/// off: treated as eroded, also with erosion off. A cluster thrown apart (`v = k x`) loses its
+/// neighbours; continuity then takes an interior particle's density down to about `m W(0)`,
+/// 0.15 of the material's at eta 1.3 (and a particle beside a bar, whose average velocity moves
+/// it off the continuity's velocities, through zero: the S800 run of docs/validation.md). Every
+/// density stays above the limit, the torn-off particles keep theirs and lose their stress, mass
+/// and momentum are kept, and the run completes.
+#[test]
+fn torn_off_particles_become_debris_before_their_density_fails() {
+    let sc = scene(
+        r#"
+[model]
+average_velocity = false
+erosion = false
+[numerics]
+dx = 0.01
+cfl = 0.05
+gravity = [0.0, 0.0, 0.0]
+[materials.soft]
+model = "elastic"
+density = 2000.0
+youngs_modulus = 2.0e4
+poisson_ratio = 0.2
+"#,
+    );
+    let k = 1000.0;
+    let set = particle_set(
+        sc.clone(),
+        vec![Part::new(lattice([-0.025; 3], [0.025; 3], 0.01), "soft")
+            .velocity(move |p| p.map(|x| k * x))],
+    );
+    let mut s = Solver::new(&set, sc).unwrap();
+    let (h0, rho0) = (s.state.h[0], 2000.0);
+    let p_scale: f64 = (0..s.state.len())
+        .map(|i| s.state.mass[i] * s.state.vel[i][0].abs())
+        .sum();
+    let mut frozen: Vec<Option<f64>> = vec![None; s.state.len()];
+    // Until the spacing has grown threefold: every pair has left its support.
+    while s.clock.time < 2.0 / k {
+        s.step();
+        assert_eq!(s.instability(), None, "at step {}", s.clock.step);
+        let st = &s.state;
+        for (i, f) in frozen.iter_mut().enumerate() {
+            assert!(
+                st.rho[i] >= 0.2 * rho0,
+                "particle {i}: density {}",
+                st.rho[i]
+            );
+            match *f {
+                Some(r) => assert_eq!(st.rho[i], r, "torn-off particle {i} changed its density"),
+                None if st.flags[i] & flag::ERODED != 0 => *f = Some(st.rho[i]),
+                None => {}
+            }
+        }
+        let r = s.row();
+        for c in 0..3 {
+            assert!(
+                r.momentum[c].abs() <= 1e-12 * p_scale,
+                "momentum {:?}",
+                r.momentum
+            );
+        }
+    }
+    let st = &s.state;
+    let torn: Vec<usize> = (0..st.len())
+        .filter(|&i| st.flags[i] & flag::ERODED != 0)
+        .collect();
+    // The 27 interior particles of the 5^3 cluster had the fullest kernel sums, so the most to
+    // lose; surface particles keep more than a fifth.
+    assert!(
+        torn.len() >= 27 && torn.len() < st.len(),
+        "{} of {} torn off",
+        torn.len(),
+        st.len()
+    );
+    for &i in &torn {
+        assert_eq!(st.stress[i], [0.0; 6]);
+        assert_eq!(st.h[i], 0.5 * h0);
+    }
+    assert_eq!(s.row().eroded, torn.len());
+}

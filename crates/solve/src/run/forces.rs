@@ -3,6 +3,11 @@
 
 use super::*;
 
+/// The share of its material's density below which a particle counts as torn off, so that the
+/// explicit continuity update never takes it through zero (docs/model.md 19); just above the 0.15
+/// that an interior lattice particle keeps when every neighbour has left it.
+const TORN_OFF: f64 = 0.2;
+
 impl Solver {
     /// Ghosts, neighbours, both passes, the material update (over `dt`; none when 0) and contact,
     /// at the current positions with the current velocities. Leaves the accelerations in
@@ -141,7 +146,17 @@ impl Solver {
                             // equation of a flying piece of debris can pass through zero
                             // (docs/model.md section 16).
                             if *flags & flag::ERODED == 0 {
-                                *rho += dt * drho[i];
+                                let next = *rho + dt * drho[i];
+                                if next < TORN_OFF * mats[mat[i] as usize].density() {
+                                    // Torn off (docs/model.md 19): debris, treated as eroded
+                                    // from now on, before the explicit update takes its
+                                    // density through zero.
+                                    *flags |= flag::ERODED;
+                                    *stress = [0.0; 6];
+                                    *h *= model.erosion_h_factor;
+                                } else {
+                                    *rho = next;
+                                }
                             }
                             let (deps, spin) = velocity_gradient::split(&lgrad[i], dt);
                             for k in 0..6 {
