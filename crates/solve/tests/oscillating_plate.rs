@@ -2,12 +2,15 @@
 //! two y symmetry planes), clamped over 0.05 m behind its root, started with the first-mode
 //! velocity profile at V_f = 0.01. Linear theory: T = 0.2541 s.
 //!
-//! With METHOD.md's plain kernel gradient the period does not converge (docs/verification.md):
-//! H/dx = 5 is within 1.3% of theory, but 10 is 15% long even in the linear regime, because the
-//! plain gradient misses a third of the strain rate of the surface layers, which carry the
-//! bending. With the corrected gradient (`numerics.kernel_correction`, docs/model.md section 15)
-//! it converges at about second order, to within 3.7% at H/dx = 14. The CI tests pin the plain
-//! H/dx = 5 result and the corrected convergence from 5 to 10; the ignored study reports the rest.
+//! Two layouts of the same plate (docs/verification.md, B1). In PySPH's (the reference case's
+//! own: H/dx + 1 layers of grid points spanning H) METHOD.md's plain gradient is within 5 % at
+//! H/dx = 10 (CI). In the cell layout (H/dx layers whose volumes span H) the plain gradient's
+//! period does not converge: H/dx = 5 is within 1.3 % of theory, but 10 is 15 % long even in the
+//! linear regime, because the plain gradient misses a third of the strain rate of the surface
+//! layers, which carry the bending. With the corrected gradient (`numerics.kernel_correction`,
+//! docs/model.md section 15) it converges at about second order, to within 3.7 % at H/dx = 14.
+//! The CI tests pin the plain H/dx = 5 result, the corrected convergence from 5 to 10 and the
+//! PySPH layout at 10; the ignored studies report the rest.
 
 mod common;
 use common::*;
@@ -84,10 +87,64 @@ fn period_eta(
     vf: f64,
     eta: f64,
 ) -> (f64, Option<f64>) {
-    let sc = scene(&scene_text_eta(dx, artificial, corrected, eta));
-    // Whole lattice cells from the clamp to the tip, so that the free length is exactly L.
-    let clamp = (0.05 / dx - 1e-9).ceil() * dx;
-    let pts = lattice([-clamp, 0.0, -0.5 * H], [L, 3.0 * dx, 0.5 * H], dx);
+    plate_period(dx, artificial, corrected, half, vf, eta, Layout::Cells)
+}
+
+/// Where the particles of the plate sit.
+#[derive(Clone, Copy, PartialEq)]
+enum Layout {
+    /// Cell centres of a lattice filling the plate: H/dx layers, whose volumes make the
+    /// thickness exactly H (as SPHinXsys fills its beam).
+    Cells,
+    /// PySPH's `oscillating_plate.py`: grid points from -H/2 to H/2 and from -L/4 to L, so
+    /// H/dx + 1 layers whose centres span H, with the tip column at x = L.
+    PySph,
+}
+
+fn plate_period(
+    dx: f64,
+    artificial: bool,
+    corrected: bool,
+    half: bool,
+    vf: f64,
+    eta: f64,
+    layout: Layout,
+) -> (f64, Option<f64>) {
+    let mut text = scene_text_eta(dx, artificial, corrected, eta);
+    let pts = match layout {
+        Layout::Cells => {
+            // Whole lattice cells from the clamp to the tip, so that the free length is
+            // exactly L.
+            let clamp = (0.05 / dx - 1e-9).ceil() * dx;
+            lattice([-clamp, 0.0, -0.5 * H], [L, 3.0 * dx, 0.5 * H], dx)
+        }
+        Layout::PySph => {
+            // The clamp holds the points behind the root; the root column x = 0 is free.
+            text = text.replace(
+                "max = [0.0, 1.0, 1.0]",
+                &format!("max = [{}, 1.0, 1.0]", -0.5 * dx),
+            );
+            let (nx0, nx, nz) = (
+                (0.05 / dx).round() as i64,
+                (L / dx).round() as i64,
+                (H / dx).round() as i64,
+            );
+            let mut pts = Vec::new();
+            for i in -nx0..=nx {
+                for j in 0..3 {
+                    for k in 0..=nz {
+                        pts.push([
+                            i as f64 * dx,
+                            (j as f64 + 0.5) * dx,
+                            -0.5 * H + k as f64 * dx,
+                        ]);
+                    }
+                }
+            }
+            pts
+        }
+    };
+    let sc = scene(&text);
     let set = particle_set(
         sc.clone(),
         vec![Part::new(pts, "plate").velocity(move |p| [0.0, 0.0, mode_velocity(p[0], vf)])],
@@ -275,5 +332,51 @@ fn corrected_period_against_eta() {
             "B1 H/dx = 10, corrected, V_f = 1e-5, eta {eta}: T = {tq:.4} s ({:.4} of theory)",
             tq / T_THEORY
         );
+    }
+}
+
+/// The issue's case as PySPH's `oscillating_plate.py` builds it (refdata B1 takes its parameters
+/// from that file): H/dx + 1 layers whose centres span H, V_f = 0.01, the artificial stress on,
+/// METHOD.md's plain gradient. The period at H/dx = 10 is within the issue's 5 % (4.4 % measured).
+/// The particles' volumes make that plate H + dx thick and its free length L + dx; against the
+/// theory of that plate (0.2357 s) the same run is 12.5 % long, like the cell layout's 17 %
+/// (docs/verification.md, B1).
+#[test]
+fn period_in_pysph_layout_within_five_percent_at_h_over_dx_10() {
+    let dx = H / 10.0;
+    let (t, _) = plate_period(dx, true, false, false, 0.01, 1.3, Layout::PySph);
+    let t_volumes = T_THEORY * H / (H + dx) * ((L + dx) / L).powi(2);
+    eprintln!(
+        "B1 PySPH layout, H/dx = 10, V_f = 0.01, artificial stress: T = {t:.4} s, {:.4} of \
+         theory, {:.4} of the theory of the plate the volumes make ({t_volumes:.4} s)",
+        t / T_THEORY,
+        t / t_volumes
+    );
+    assert!((t / T_THEORY - 1.0).abs() < 0.05, "T = {t}");
+}
+
+#[test]
+#[ignore = "B1 in PySPH's layout against resolution, for docs/verification.md; 15-25 min"]
+fn pysph_layout_convergence() {
+    for n in [5.0, 10.0, 14.0, 20.0] {
+        let dx = H / n;
+        let t_volumes = T_THEORY * H / (H + dx) * ((L + dx) / L).powi(2);
+        for (corrected, vf, artificial) in [
+            (false, 1e-5, false),
+            (false, 0.01, true),
+            (true, 0.01, true),
+        ] {
+            if corrected && n > 10.0 {
+                continue;
+            }
+            let (t, _) = plate_period(dx, artificial, corrected, false, vf, 1.3, Layout::PySph);
+            eprintln!(
+                "B1 PySPH layout, H/dx = {n}, corrected {corrected}, V_f = {vf}, artificial \
+                 stress {artificial}: T = {t:.4} s, {:.4} of theory, {:.4} of the volumes' \
+                 plate ({t_volumes:.4} s)",
+                t / T_THEORY,
+                t / t_volumes
+            );
+        }
     }
 }
