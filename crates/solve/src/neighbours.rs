@@ -332,6 +332,18 @@ impl Neighbours {
 mod tests {
     use super::*;
 
+    /// Every j within the pair support `h_i + h_j` of particle i, in index order.
+    fn brute_force(pos: &[[f64; 3]], h: &[f64], i: usize) -> Vec<u32> {
+        (0..pos.len())
+            .filter(|&j| j != i)
+            .filter(|&j| {
+                let d: f64 = (0..3).map(|k| (pos[i][k] - pos[j][k]).powi(2)).sum();
+                d < (h[i] + h[j]).powi(2)
+            })
+            .map(|j| j as u32)
+            .collect()
+    }
+
     #[test]
     fn matches_brute_force() {
         // A jittered lattice with varied smoothing lengths.
@@ -359,16 +371,7 @@ mod tests {
         let mut nb = Neighbours::default();
         nb.build(&pos, &h, pos.len() - 10, 0.0);
         for i in 0..pos.len() - 10 {
-            let got: Vec<u32> = nb.of(i).to_vec();
-            let want: Vec<u32> = (0..pos.len())
-                .filter(|&j| j != i)
-                .filter(|&j| {
-                    let d: f64 = (0..3).map(|k| (pos[i][k] - pos[j][k]).powi(2)).sum();
-                    d < (h[i] + h[j]).powi(2)
-                })
-                .map(|j| j as u32)
-                .collect();
-            assert_eq!(got, want, "particle {i}");
+            assert_eq!(nb.of(i), &brute_force(&pos, &h, i)[..], "particle {i}");
         }
     }
 
@@ -442,15 +445,7 @@ mod tests {
         let mut nb = Neighbours::default();
         nb.build(&pos, &h, pos.len(), 0.0);
         for i in 0..pos.len() {
-            let want: Vec<u32> = (0..pos.len())
-                .filter(|&j| j != i)
-                .filter(|&j| {
-                    let d: f64 = (0..3).map(|k| (pos[i][k] - pos[j][k]).powi(2)).sum();
-                    d < (h[i] + h[j]).powi(2)
-                })
-                .map(|j| j as u32)
-                .collect();
-            assert_eq!(nb.of(i), &want[..], "particle {i}");
+            assert_eq!(nb.of(i), &brute_force(&pos, &h, i)[..], "particle {i}");
         }
         let n = pos.len();
         assert_eq!(

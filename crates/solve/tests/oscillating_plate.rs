@@ -75,19 +75,7 @@ fn mode_velocity(x: f64, vf: f64) -> f64 {
 /// Period from the tip history: 4x the first zero of the tip velocity (a quarter period) and, when
 /// `half` is set, 2x the return of the tip displacement to zero (half a period).
 fn period(dx: f64, artificial: bool, corrected: bool, half: bool, vf: f64) -> (f64, Option<f64>) {
-    period_eta(dx, artificial, corrected, half, vf, 1.3)
-}
-
-/// [`period`] at smoothing length `eta dx`.
-fn period_eta(
-    dx: f64,
-    artificial: bool,
-    corrected: bool,
-    half: bool,
-    vf: f64,
-    eta: f64,
-) -> (f64, Option<f64>) {
-    plate_period(dx, artificial, corrected, half, vf, eta, Layout::Cells)
+    plate_period(dx, artificial, corrected, half, vf, 1.3, Layout::Cells)
 }
 
 /// Where the particles of the plate sit.
@@ -101,6 +89,7 @@ enum Layout {
     PySph,
 }
 
+/// [`period`] at smoothing length `eta dx`, with the particles laid out as `layout` says.
 fn plate_period(
     dx: f64,
     artificial: bool,
@@ -327,7 +316,7 @@ fn period_convergence() {
 #[ignore = "the corrected period at H/dx = 10 against eta, for docs/verification.md; ~1 min"]
 fn corrected_period_against_eta() {
     for eta in [1.1, 1.2, 1.3, 1.5] {
-        let (tq, _) = period_eta(H / 10.0, false, true, false, 1e-5, eta);
+        let (tq, _) = plate_period(H / 10.0, false, true, false, 1e-5, eta, Layout::Cells);
         eprintln!(
             "B1 H/dx = 10, corrected, V_f = 1e-5, eta {eta}: T = {tq:.4} s ({:.4} of theory)",
             tq / T_THEORY
