@@ -270,7 +270,7 @@ fn corrected_period_converges() {
 }
 
 #[test]
-#[ignore = "resolution study for docs/verification.md (H/dx = 10 misses the 5% target); ~6 min"]
+#[ignore = "resolution study for docs/verification.md (cell layout: H/dx = 10 misses the 5% target); ~6 min"]
 fn period_convergence() {
     // H/dx = 20 would take about half an hour on the 2-core CI machine; not run.
     for n in [5.0, 7.0, 10.0] {
