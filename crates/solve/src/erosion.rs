@@ -16,6 +16,15 @@ pub fn effective_strain(e: &Sym6) -> f64 {
     (2.0 / 3.0) * (normal + 5.0 * cross + 3.0 * shear).max(0.0).sqrt()
 }
 
+/// Erodes a particle: no stress from now on and its smoothing length shrunk by
+/// `erosion_h_factor`; the flag keeps it so (its density is frozen by the caller, docs/model.md
+/// 16). Also what a torn-off particle becomes (docs/model.md 19).
+pub fn erode(flags: &mut u8, stress: &mut Sym6, h: &mut f64, model: &Model) {
+    *flags |= crate::state::flag::ERODED;
+    *stress = [0.0; 6];
+    *h *= model.erosion_h_factor;
+}
+
 /// Whether a particle with this step's strain increment and total strain erodes now.
 pub fn erodes(model: &Model, increment: &Sym6, total: &Sym6) -> bool {
     let e = match model.erosion_strain {

@@ -20,11 +20,17 @@ const L: f64 = 0.2;
 const H: f64 = 0.02;
 const T_THEORY: f64 = 0.2541;
 
-fn scene_text(dx: f64, artificial: bool, corrected: bool) -> String {
-    scene_text_eta(dx, artificial, corrected, 1.3)
-}
-
-fn scene_text_eta(dx: f64, artificial: bool, corrected: bool, eta: f64) -> String {
+/// The plate's scene; the clamp holds every particle with `x <= clamp_to` (none without one).
+fn scene_text(
+    dx: f64,
+    artificial: bool,
+    corrected: bool,
+    eta: f64,
+    clamp_to: Option<f64>,
+) -> String {
+    let clamp = clamp_to.map_or(String::new(), |x| {
+        format!("[[clamps]]\nmin = [-1.0, -1.0, -1.0]\nmax = [{x}, 1.0, 1.0]\n")
+    });
     format!(
         r#"
 [model]
@@ -41,10 +47,7 @@ model = "elastic"
 density = 1000.0
 youngs_modulus = 2.0e6
 poisson_ratio = 0.3975
-[[clamps]]
-min = [-1.0, -1.0, -1.0]
-max = [0.0, 1.0, 1.0]
-[[symmetry_planes]]
+{clamp}[[symmetry_planes]]
 axis = "y"
 at = 0.0
 keep = "positive"
@@ -99,7 +102,13 @@ fn plate_period(
     eta: f64,
     layout: Layout,
 ) -> (f64, Option<f64>) {
-    let mut text = scene_text_eta(dx, artificial, corrected, eta);
+    // PySPH's clamp holds the points behind the root; its root column x = 0 is free.
+    let clamp_to = if layout == Layout::PySph {
+        -0.5 * dx
+    } else {
+        0.0
+    };
+    let text = scene_text(dx, artificial, corrected, eta, Some(clamp_to));
     let pts = match layout {
         Layout::Cells => {
             // Whole lattice cells from the clamp to the tip, so that the free length is
@@ -108,11 +117,6 @@ fn plate_period(
             lattice([-clamp, 0.0, -0.5 * H], [L, 3.0 * dx, 0.5 * H], dx)
         }
         Layout::PySph => {
-            // The clamp holds the points behind the root; the root column x = 0 is free.
-            text = text.replace(
-                "max = [0.0, 1.0, 1.0]",
-                &format!("max = [{}, 1.0, 1.0]", -0.5 * dx),
-            );
             let (nx0, nx, nz) = (
                 (0.05 / dx).round() as i64,
                 (L / dx).round() as i64,
@@ -185,10 +189,7 @@ fn period_at_h_over_dx_5() {
 /// bending field `v = kdot (-x z, 0, x^2 / 2)` (no clamp; the particles of 0.06 < x < 0.14).
 fn bending_strain_rate_per_layer(n: f64, corrected: bool) -> Vec<f64> {
     let dx = H / n;
-    let text = scene_text(dx, false, corrected).replace(
-        "[[clamps]]\nmin = [-1.0, -1.0, -1.0]\nmax = [0.0, 1.0, 1.0]\n",
-        "",
-    );
+    let text = scene_text(dx, false, corrected, 1.3, None);
     let sc = scene(&text);
     let kd = 1e-3;
     let pts = lattice([0.0, 0.0, -0.5 * H], [L, 3.0 * dx, 0.5 * H], dx);

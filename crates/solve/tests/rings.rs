@@ -206,6 +206,11 @@ const CONTACT_AS: Setup = Setup {
     plane_strain: false,
 };
 
+const CONTACT_AS_PLANE_STRAIN: Setup = Setup {
+    plane_strain: true,
+    ..CONTACT_AS
+};
+
 fn report(label: &str, o: &Outcome) {
     eprintln!(
         "B2 {label}: {} particles, in-plane momentum error {:e}, max |v_z|/U {:.1e}, left ring velocity {:+.1} m/s (started +{U}), isolated {}, spread {:.3}, worst energy error {:.2e}, gap {:.3} dx",
@@ -238,11 +243,7 @@ fn rings_rebound_when_they_meet_by_contact() {
 /// `rings_to_8e_4_s_without_plane_strain`).
 #[test]
 fn plane_strain_rings_part_and_keep_momentum_to_round_off() {
-    let setup = Setup {
-        plane_strain: true,
-        ..CONTACT_AS
-    };
-    let o = run(0.002, setup, 8e-4, false);
+    let o = run(0.002, CONTACT_AS_PLANE_STRAIN, 8e-4, false);
     report(
         "dx 2 mm, contact, artificial stress, plane strain, to 8e-4 s",
         &o,
@@ -279,11 +280,7 @@ fn rings_separate_at_1_mm_with_contact() {
     assert!(o.gap > 1.0, "the rings have separated: gap {} dx", o.gap);
     // Plane strain (docs/model.md 18): the same rings run on to 8e-4 s with nothing leaving
     // the slab.
-    let ps = Setup {
-        plane_strain: true,
-        ..CONTACT_AS
-    };
-    let o = run(0.001, ps, 8e-4, false);
+    let o = run(0.001, CONTACT_AS_PLANE_STRAIN, 8e-4, false);
     report(
         "dx 1 mm, contact, artificial stress, plane strain, to 8e-4 s",
         &o,

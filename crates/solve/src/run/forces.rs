@@ -151,9 +151,7 @@ impl Solver {
                                     // Torn off (docs/model.md 19): debris, treated as eroded
                                     // from now on, before the explicit update takes its
                                     // density through zero.
-                                    *flags |= flag::ERODED;
-                                    *stress = [0.0; 6];
-                                    *h *= model.erosion_h_factor;
+                                    erosion::erode(flags, stress, h, model);
                                 } else {
                                     *rho = next;
                                 }
@@ -178,9 +176,7 @@ impl Solver {
                                 *work = vol * ddot(&mid, &deps);
                                 *diss = vol * q;
                                 if model.erosion && erosion::erodes(model, &deps, strain) {
-                                    *flags |= flag::ERODED;
-                                    *stress = [0.0; 6];
-                                    *h *= model.erosion_h_factor;
+                                    erosion::erode(flags, stress, h, model);
                                 }
                             }
                         }
