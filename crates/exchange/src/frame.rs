@@ -29,6 +29,9 @@ pub struct Frame {
     pub damage_compression: Vec<f64>,
     /// Equivalent (accumulated) plastic strain; zero for elastic materials.
     pub plastic_strain: Vec<f64>,
+    /// Density of the continuity equation, kg/m^3 (an eroded particle keeps the one it eroded
+    /// with). Set beside the volumetric strain of `strain`, it shows where the two part.
+    pub density: Vec<f64>,
     /// [`flag`] bits.
     pub flags: Vec<u8>,
     pub material: Vec<u16>,
@@ -57,6 +60,7 @@ impl Frame {
             ("damage_tension", self.damage_tension.len()),
             ("damage_compression", self.damage_compression.len()),
             ("plastic_strain", self.plastic_strain.len()),
+            ("density", self.density.len()),
             ("flags", self.flags.len()),
             ("material", self.material.len()),
             ("tag", self.tag.len()),

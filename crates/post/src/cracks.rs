@@ -252,6 +252,7 @@ pub(crate) mod tests {
             damage_tension: vec![0.0; n],
             damage_compression: vec![0.0; n],
             plastic_strain: vec![0.0; n],
+            density: vec![2350.0; n],
             flags: vec![0; n],
             material: vec![0; n],
             tag: tags.to_vec(),

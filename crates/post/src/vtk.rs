@@ -11,7 +11,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 /// The point arrays of a frame VTU, in the order they are written.
-pub const ARRAY_NAMES: [&str; 14] = [
+pub const ARRAY_NAMES: [&str; 15] = [
     "velocity",
     "displacement",
     "stress",
@@ -26,6 +26,7 @@ pub const ARRAY_NAMES: [&str; 14] = [
     "eroded",
     "material",
     "tag",
+    "density",
 ];
 
 /// `frame_0042.vtu`.
@@ -72,7 +73,8 @@ pub fn frame_cloud(frame: &Frame, levels: &Levels) -> PointCloud {
         .ints(
             ARRAY_NAMES[13],
             frame.tag.iter().map(|&t| t as i32).collect(),
-        );
+        )
+        .scalars(ARRAY_NAMES[14], frame.density.clone());
     pc
 }
 

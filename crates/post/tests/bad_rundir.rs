@@ -155,6 +155,7 @@ fn bad_run_directories_exit_2_with_a_named_file() {
     fr.damage_tension.clear();
     fr.damage_compression.clear();
     fr.plastic_strain.clear();
+    fr.density.clear();
     fr.flags.clear();
     fr.material.clear();
     fr.tag.clear();

@@ -79,6 +79,7 @@ fn expected_frame(beam: Beam, frame: &Frame, file: &Path) -> Value {
             "eroded": array(1, bit(flag::ERODED), 0.0),
             "material": array(1, ints(&|p| frame.material[p] as i64), 0.0),
             "tag": array(1, ints(&|p| frame.tag[p] as i64), 0.0),
+            "density": array(1, frame.density.clone(), 0.0),
         }
     })
 }
@@ -120,7 +121,7 @@ fn meshio_and_pyvista_read_frames_and_series() {
         String::from_utf8_lossy(&out.stderr),
     );
     assert!(out.status.success(), "read_pvd.py failed:\n{so}\n{se}");
-    assert!(so.contains("ok: 5 frames, 14 arrays each"), "{so}");
+    assert!(so.contains("ok: 5 frames, 15 arrays each"), "{so}");
 
     // The checker is not a rubber stamp: a wrong value, a wrong time and a missing array fail.
     let mut wrong = expect.clone();

@@ -207,6 +207,13 @@ fn restart_and_thread_count_are_bit_identical() {
         f0.position, p.position,
         "frame 0 is the initial state in input order"
     );
+    let rho0: Vec<f64> = (0..p.len()).map(|i| p.mass[i] / p.volume[i]).collect();
+    assert_eq!(f0.density, rho0, "frame 0 holds each particle's m/V");
+    let fl: rcsph_exchange::Frame = codec::read_file(FileKind::Frame, fa.last().unwrap()).unwrap();
+    assert!(
+        fl.density.iter().zip(&rho0).any(|(a, b)| a != b),
+        "the last frame's density is the solver's, not the initial one"
+    );
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(a.join(rundir::SUMMARY)).unwrap()).unwrap();
     assert_eq!(summary["particles"].as_u64(), Some(p.len() as u64));

@@ -138,6 +138,7 @@ impl Beam {
                 .collect(),
             damage_compression: (0..n).map(|p| (p % 7) as f64 / 7.0).collect(),
             plastic_strain: (0..n).map(|p| 1e-6 * f(p) * t).collect(),
+            density: (0..n).map(|p| 2350.0 - f(p) * t).collect(),
             flags: (0..n)
                 .map(|p| (p % 8) as u8 & (flag::CRACKED | flag::CRUSHED | flag::ERODED))
                 .collect(),

@@ -42,6 +42,7 @@ pub fn frame(
         damage_tension: state.to_original(&dt),
         damage_compression: state.to_original(&dc),
         plastic_strain: state.to_original(&ep),
+        density: state.to_original(&state.rho),
         flags: state.to_original(&flags),
         material: state.to_original(&state.mat),
         tag: state.to_original(&state.tag.iter().map(|&t| t as u8).collect::<Vec<_>>()),
