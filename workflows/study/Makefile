@@ -6,6 +6,7 @@
 #   make -C workflows/study quarter               25 mm as a quarter model (the quick look)
 #   make -C workflows/study impactor              rigid flat impactor against a steel one of particles
 #   make -C workflows/study corrected             25 and 16.7 mm with the corrected kernel gradient
+#   make -C workflows/study tensionoff elastic    25, 16.7, 12.5 mm without tension damage / elastic
 #   make -C workflows/study table                 out/table.md from every finished run
 #   make -C workflows/study figures               history overlays, out/*.png, copied to docs/figures/study_*
 #   make -C workflows/study resolution DXS="0.025 0.0125 0.01" -j2
@@ -30,7 +31,7 @@ DXS     ?= 0.025 0.0166666666666667 0.0125
 ETAS    ?= 1.2 1.5
 CFLS    ?= 0.1 0.5
 
-.PHONY: resolution eta cfl noerosion quarter impactor corrected table figures tools
+.PHONY: resolution eta cfl noerosion quarter impactor corrected tensionoff elastic table figures tools
 .SECONDARY:
 .DELETE_ON_ERROR:
 
@@ -63,6 +64,16 @@ $(foreach d,$(NOERO_DXS),$(eval $(call case,$(call name,$(d),1.3,0.3)_noerosion,
 CORR_DXS ?= 0.025 0.0166666666666667
 CORR_CASES := $(foreach d,$(CORR_DXS),$(call name,$(d),1.3,0.3)_corrected)
 $(foreach d,$(CORR_DXS),$(eval $(call case,$(call name,$(d),1.3,0.3)_corrected,numerics.dx=$(d) numerics.kernel_correction=true)))
+
+# What converges with dx and what does not (docs/validation.md, "Third look"): the same beam
+# without tension damage (the cone still caps the tension at st), to 30 ms, and made elastic in
+# effect (strengths x1000, erosion off), to 4 ms. Later settings override END.
+TOFF_DXS ?= 0.025 0.0166666666666667 0.0125
+TOFF_CASES := $(foreach d,$(TOFF_DXS),$(call name,$(d),1.3,0.3)_tensionoff)
+$(foreach d,$(TOFF_DXS),$(eval $(call case,$(call name,$(d),1.3,0.3)_tensionoff,numerics.dx=$(d) model.tension_damage="off" numerics.end_time=0.03)))
+ELASTIC := materials.concrete.tensile_strength=3e9 materials.concrete.compressive_strength=3e10 model.erosion=false
+ELASTIC_CASES := $(foreach d,$(TOFF_DXS),$(call name,$(d),1.3,0.3)_elastic)
+$(foreach d,$(TOFF_DXS),$(eval $(call case,$(call name,$(d),1.3,0.3)_elastic,numerics.dx=$(d) $(ELASTIC) numerics.end_time=0.004 output.frame_every=0.001)))
 
 # The quarter model (dx must give an even number of particles across the 150 mm width: 25, 12.5 mm).
 QUARTER_DXS ?= 0.025
@@ -104,6 +115,8 @@ cfl: $(foreach c,$(CFL_CASES),$(OUT)/$(c)/run/summary.json)
 
 quarter: $(foreach c,$(QUARTER_CASES),$(OUT)/$(c)/run/summary.json)
 corrected: $(foreach c,$(CORR_CASES),$(OUT)/$(c)/run/summary.json)
+tensionoff: $(foreach c,$(TOFF_CASES),$(OUT)/$(c)/run/summary.json)
+elastic: $(foreach c,$(ELASTIC_CASES),$(OUT)/$(c)/run/summary.json)
 
 table:
 	./table.sh $(OUT) > $(OUT)/table.md
@@ -120,5 +133,6 @@ figures: | tools
 	$(BIN)/rcsph-post compare -o $(OUT)/variants.png $(BASE) $(wildcard $(OUT)/*_noerosion/run $(OUT)/*_quarter/run)
 	$(BIN)/rcsph-post compare -o $(OUT)/impactor.png $(wildcard $(OUT)/*_rigidflat/run $(OUT)/*_steelbox/run $(OUT)/*_steelboxcontact/run)
 	$(BIN)/rcsph-post compare -o $(OUT)/corrected.png $(wildcard $(OUT)/dx*_eta1.3_cfl0.3/run $(OUT)/*_corrected/run)
+	$(BIN)/rcsph-post compare -o $(OUT)/tensionoff.png $(wildcard $(OUT)/*_tensionoff/run)
 	mkdir -p $(FIGDIR)
-	for f in resolution eta cfl variants impactor corrected; do cp $(OUT)/$$f.png $(FIGDIR)/study_$$f.png; cp $(OUT)/$$f.csv $(FIGDIR)/study_$$f.csv; done
+	for f in resolution eta cfl variants impactor corrected tensionoff; do cp $(OUT)/$$f.png $(FIGDIR)/study_$$f.png; cp $(OUT)/$$f.csv $(FIGDIR)/study_$$f.csv; done

@@ -381,3 +381,54 @@ fn tensile_damage_grows_only_at_the_tensile_strength() {
         &h[dt..dt + 3]
     );
 }
+
+/// The second law at a material point: a crack opened in uniaxial strain (the lateral strains
+/// held at zero, as neighbours hold a particle in a beam) may store at most the work done on it.
+/// The scalar reading does (every step dissipates, nothing is stored once cracked). The
+/// orthotropic and unilateral readings do not: the cone's associated flow dilates the particle
+/// in every direction while the crack opens, the lateral confinement turns that dilatancy into
+/// compressive effective stresses, and those readings keep compressive stresses undamaged, so
+/// the particle ends up storing about 2.7 times the work done on it and reports negative
+/// dissipation. In a beam that energy comes back out as motion (docs/validation.md, "The
+/// material creates energy"). This test pins that defect so that a fix shows up here.
+#[test]
+fn confined_crack_stores_no_more_than_its_work_only_in_the_scalar_reading() {
+    for reading in [Reading::Scalar, Reading::Orthotropic, Reading::Unilateral] {
+        let sw = Switches {
+            cap: true,
+            compression_damage: true,
+            tension: Some(reading),
+        };
+        let m = Dppc::new(&k2000(), &sw);
+        let mut h = vec![0.0; m.history_len()];
+        let (mut s, mut strain) = ([0.0; 6], [0.0; 6]);
+        let (mut work, mut negative) = (0.0, 0.0f64);
+        let n = 4000;
+        let deps = [6e-3 / n as f64, 0.0, 0.0, 0.0, 0.0, 0.0];
+        for _ in 0..n {
+            strain[0] += deps[0];
+            let s0 = s;
+            let d = m.update(&mut s, &mut h, &step(deps, strain));
+            negative = negative.min(d);
+            work += 0.5 * (s0[0] + s[0]) * deps[0];
+        }
+        let stored = m.stored_energy(&s, &h);
+        assert!(
+            m.report(&h).damage_tension >= 1.0,
+            "{reading:?}: fully cracked"
+        );
+        if reading == Reading::Scalar {
+            assert!(
+                stored <= 1e-3 * work && negative >= 0.0,
+                "{reading:?}: {stored} of {work}"
+            );
+        } else {
+            assert!(
+                stored > 2.0 * work && negative < 0.0 && s[1] < -0.5 * SC,
+                "{reading:?}: the known defect is gone (stored {stored} J/m^3 of the work {work}, \
+                 lateral stress {}): update this test and docs/validation.md",
+                s[1]
+            );
+        }
+    }
+}
