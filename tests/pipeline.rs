@@ -53,6 +53,19 @@ fn quick_workflow_runs_end_to_end_and_balances() {
     ] {
         assert!(run.join(f).exists(), "missing {f}");
     }
+    // The known defect of the default tension damage (docs/validation.md, "The material
+    // creates energy") is reported, not hidden: the summary says the materials' dissipation
+    // went negative. When a fix makes this fail, update the docs with it.
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(run.join("summary.json")).unwrap()).unwrap();
+    let warnings = summary["warnings"].as_array().expect("warnings list");
+    assert!(
+        summary["material_dissipation_j"].as_f64().unwrap() < 0.0
+            && warnings
+                .iter()
+                .any(|w| w.as_str().unwrap().contains("dissipation is negative")),
+        "{summary}"
+    );
     let scene =
         rcsph_exchange::Scene::from_file(&root().join("workflows/k2000-4.4.toml"), &[]).unwrap();
     let est = energy_balance(&scene);

@@ -20,11 +20,58 @@ pub struct Summary {
     pub peak_impact_force_n: f64,
     pub peak_impact_force_time_s: f64,
     pub final_energy_error: f64,
+    /// Work done on the particles by their stresses over the run, J (`internal + material
+    /// dissipation` of the balance). The balance closes whatever the materials do, so this and
+    /// the next are where a material that makes energy shows: the second law wants both `>= 0`.
+    pub stress_work_j: f64,
+    /// Plastic and damage dissipation returned by the materials, J.
+    pub material_dissipation_j: f64,
+    /// What the run found suspicious but did not stop for (also printed on stderr).
+    pub warnings: Vec<String>,
+}
+
+/// Warnings of a finished run: a negative material dissipation or stress work means the
+/// material models returned energy that nothing put in (docs/validation.md, "The material
+/// creates energy"). Allowed slack: 1e-3 of the input energy.
+pub fn second_law_warnings(stress_work: f64, dissipation: f64, input: f64) -> Vec<String> {
+    let slack = 1e-3 * input.abs();
+    let mut w = Vec::new();
+    if dissipation < -slack {
+        w.push(format!(
+            "the materials' dissipation is negative ({dissipation:.4e} J against an input of \
+             {input:.4e} J): a material model returned energy it did not receive \
+             (docs/validation.md, \"The material creates energy\")"
+        ));
+    }
+    if stress_work < -slack {
+        w.push(format!(
+            "the stresses did negative work over the run ({stress_work:.4e} J against an input \
+             of {input:.4e} J): the materials gave back more than they were given"
+        ));
+    }
+    w
 }
 
 impl Summary {
     pub fn write(&self, path: &std::path::Path) -> std::io::Result<()> {
         let text = serde_json::to_string_pretty(self).expect("summary serializes");
         rcsph_exchange::codec::write_atomic(path, text.as_bytes())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn warns_only_beyond_the_slack() {
+        assert!(second_law_warnings(1000.0, 300.0, 1452.0).is_empty());
+        assert!(second_law_warnings(1000.0, -1.0, 1452.0).is_empty());
+        let w = second_law_warnings(-426.0, -1015.0, 1452.0);
+        assert_eq!(w.len(), 2);
+        assert!(
+            w[0].contains("-1.0150e3 J") && w[1].contains("-4.2600e2 J"),
+            "{w:?}"
+        );
     }
 }

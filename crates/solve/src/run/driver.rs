@@ -123,7 +123,17 @@ impl Solver {
             peak_impact_force_n: self.peaks.force,
             peak_impact_force_time_s: self.peaks.force_time,
             final_energy_error: self.energy.error(),
+            stress_work_j: self.energy.stress_work,
+            material_dissipation_j: self.energy.material_dissipation,
+            warnings: crate::io::summary::second_law_warnings(
+                self.energy.stress_work,
+                self.energy.material_dissipation,
+                self.energy.input(),
+            ),
         };
+        for w in &s.warnings {
+            eprintln!("rcsph-solve: warning: {w}");
+        }
         s.write(&run.join(rundir::SUMMARY)).map_err(out_err)?;
         Ok(s)
     }
