@@ -55,19 +55,23 @@ $(eval $(call case,k2000,k2000-4.4.toml,,$(K2000_LEVELS)))
 $(eval $(call case,s800,s800-3.5.toml,,$(S800_LEVELS)))
 
 # ---- the paper's model variants
+# K2000_SET / S800_SET add settings to every variant of that specimen, e.g. a coarse look:
+#   make -C workflows variants OUT=out/coarse K2000_SET=numerics.dx=0.025 S800_SET=numerics.dx=0.01
+K2000_SET ?=
+S800_SET  ?=
 V_DPPC     := model.average_velocity=false model.erosion=false
 V_AVG      := model.average_velocity=true model.erosion=false
 V_AVG_ERO  := model.average_velocity=true model.erosion=true
 V_DP       := model.cap=false model.average_velocity=false model.erosion=false
 VARIANTS   := dppc avg avg_ero dp
-$(eval $(call case,k2000_dppc,k2000-4.4.toml,$(V_DPPC),$(K2000_LEVELS)))
-$(eval $(call case,k2000_avg,k2000-4.4.toml,$(V_AVG),$(K2000_LEVELS)))
-$(eval $(call case,k2000_avg_ero,k2000-4.4.toml,$(V_AVG_ERO),$(K2000_LEVELS)))
-$(eval $(call case,k2000_dp,k2000-4.4.toml,$(V_DP),$(K2000_LEVELS)))
-$(eval $(call case,s800_dppc,s800-3.5.toml,$(V_DPPC),$(S800_LEVELS)))
-$(eval $(call case,s800_avg,s800-3.5.toml,$(V_AVG),$(S800_LEVELS)))
-$(eval $(call case,s800_avg_ero,s800-3.5.toml,$(V_AVG_ERO),$(S800_LEVELS)))
-$(eval $(call case,s800_dp,s800-3.5.toml,$(V_DP),$(S800_LEVELS)))
+$(eval $(call case,k2000_dppc,k2000-4.4.toml,$(V_DPPC) $(K2000_SET),$(K2000_LEVELS)))
+$(eval $(call case,k2000_avg,k2000-4.4.toml,$(V_AVG) $(K2000_SET),$(K2000_LEVELS)))
+$(eval $(call case,k2000_avg_ero,k2000-4.4.toml,$(V_AVG_ERO) $(K2000_SET),$(K2000_LEVELS)))
+$(eval $(call case,k2000_dp,k2000-4.4.toml,$(V_DP) $(K2000_SET),$(K2000_LEVELS)))
+$(eval $(call case,s800_dppc,s800-3.5.toml,$(V_DPPC) $(S800_SET),$(S800_LEVELS)))
+$(eval $(call case,s800_avg,s800-3.5.toml,$(V_AVG) $(S800_SET),$(S800_LEVELS)))
+$(eval $(call case,s800_avg_ero,s800-3.5.toml,$(V_AVG_ERO) $(S800_SET),$(S800_LEVELS)))
+$(eval $(call case,s800_dp,s800-3.5.toml,$(V_DP) $(S800_SET),$(S800_LEVELS)))
 
 $(OUT)/compare_%.png: $(foreach v,$(VARIANTS),$(OUT)/%_$(v)/post.done)
 	$(POST) compare $(foreach v,$(VARIANTS),$(OUT)/$*_$(v)/run) -o $@
