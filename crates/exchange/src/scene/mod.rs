@@ -103,6 +103,11 @@ pub enum TensionDamage {
     /// Cracks close under compression: the tensile principal values of the effective stress
     /// are scaled by `phi_t`, the compressive ones kept (docs/model.md 9).
     Unilateral,
+    /// A smeared crack: the normal stress across each cracked direction of the strain frame is
+    /// cut to the softened strength `(1 - d) st` by a plastic flow along the crack normal, on
+    /// the stress itself, so plasticity and damage see one stress and every step dissipates
+    /// (docs/model.md 9.11).
+    Crack,
 }
 
 /// How particles of different bodies (the beam, each `[[bodies]]` entry) act on each other.

@@ -47,6 +47,7 @@ pub enum Reading {
     Scalar,
     Orthotropic,
     Unilateral,
+    Crack,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -122,6 +123,8 @@ impl Tension {
                 let phi = (1.0 - d[0]) * (1.0 - d[1]) * (1.0 - d[2]);
                 sigma_bar.map(|v| phi * v)
             }
+            // The crack reading has already cut the stress it keeps (`cut`).
+            Reading::Crack => *sigma_bar,
             Reading::Orthotropic => {
                 if d.iter().all(|&v| v == 0.0) {
                     return *sigma_bar;
@@ -165,6 +168,37 @@ impl Tension {
     }
 
     /// Share of the tensile capacity lost, for output: `1 - prod (1 - d_i)`.
+    /// The crack reading's cut: in the principal frame of the strain (column c holds the c-th
+    /// smallest principal strain, whose damage is `d[2 - c]`), a cracked direction `n` whose
+    /// normal stress exceeds the softened strength `(1 - d) st` returns onto it by a plastic
+    /// strain `dlambda n n`, so `sigma -= dlambda (lambda I + 2 mu n n)` with
+    /// `dlambda = (sigma_nn - (1 - d) st)/(lambda + 2 mu)`. Its dissipation is
+    /// `(1 - d) st dlambda >= 0`, and a crack opening leaves the lateral stresses at the
+    /// Poisson share of the cut instead of building compression from the cone's dilatancy.
+    pub fn cut(&self, d: &[f64], sigma: &Sym6, strain: &Sym6, lambda: f64, mu: f64) -> Sym6 {
+        // An uncracked particle (most of them, most of the time) skips the eigen-solve.
+        if d.iter().all(|&x| x <= 0.0) {
+            return *sigma;
+        }
+        let (_, v) = principal_frame(strain);
+        let mut m = to_matrix(sigma);
+        for c in (0..3).rev() {
+            let dc = d[2 - c];
+            if dc <= 0.0 {
+                continue;
+            }
+            let n = v.column(c).into_owned();
+            let snn = (n.transpose() * m * n)[0];
+            let ft = self.st * (1.0 - dc);
+            if snn > ft {
+                let dl = (snn - ft) / (lambda + 2.0 * mu);
+                m -= nalgebra::Matrix3::identity() * (lambda * dl)
+                    + n * n.transpose() * (2.0 * mu * dl);
+            }
+        }
+        from_matrix(&m)
+    }
+
     pub fn reported(d: &[f64]) -> f64 {
         1.0 - (1.0 - d[0]) * (1.0 - d[1]) * (1.0 - d[2])
     }

@@ -66,6 +66,7 @@ impl Switches {
             TensionDamage::Scalar => Some(Reading::Scalar),
             TensionDamage::Orthotropic => Some(Reading::Orthotropic),
             TensionDamage::Unilateral => Some(Reading::Unilateral),
+            TensionDamage::Crack => Some(Reading::Crack),
         };
         Self {
             cap: m.cap,
@@ -101,6 +102,9 @@ struct Layout {
     damage_t: Option<usize>,
     flags: Option<usize>,
 }
+
+/// Passes of cone-and-cap return and crack cut in turn for the crack reading.
+const CRACK_PASSES: usize = 3;
 
 #[derive(Debug, Clone)]
 pub struct Dppc {
@@ -327,13 +331,13 @@ impl Material for Dppc {
             trial[k] += inc[k];
         }
         let eps_v_p = self.layout.eps_v_p.map_or(0.0, |k| h[k]);
-        let c = self.correct(&trial, h[KAPPA], eps_v_p);
+        let mut c = self.correct(&trial, h[KAPPA], eps_v_p);
         h[SIGMA_BAR..SIGMA_BAR + 6].copy_from_slice(&c.sigma_bar);
         h[KAPPA] = c.kappa;
         if let Some(k) = self.layout.eps_v_p {
             h[k] = c.eps_v_p;
         }
-        let plastic = c.surface != Surface::Elastic;
+        let mut plastic = c.surface != Surface::Elastic;
         let mut damaged = false;
         // Damage of the start of the step, for the energy that its growth releases.
         let d_c0 = self.layout.damage_c.map(|k| h[k]);
@@ -364,13 +368,51 @@ impl Material for Dppc {
             // where even that bound is below st.
             let bound = i1 / 3.0 + 2.0 / 3f64.sqrt() * j2(&c.sigma_bar).sqrt();
             let cone_tension = matches!(c.surface, Surface::Cone | Surface::Apex) && i1 > 0.0;
+            // The crack reading keeps the cut stress, below st once cracked: its cracks open
+            // further where the cut is about to act.
             let active = cone_tension
                 || (bound >= t.st * (1.0 - 1e-9)
-                    && max_principal(&c.sigma_bar) >= t.st * (1.0 - 1e-9));
+                    && max_principal(&c.sigma_bar) >= t.st * (1.0 - 1e-9))
+                || (t.reading == Reading::Crack
+                    && t.cut(
+                        &h[k..k + 3],
+                        &c.sigma_bar,
+                        &step.strain,
+                        self.lambda,
+                        self.mu,
+                    ) != c.sigma_bar);
             if active {
                 flags |= flag::CRACKED;
                 if t.grow(&mut h[k..k + 3], &c.sigma_bar, step) {
                     damaged = true;
+                }
+            }
+        }
+        // The crack reading cuts the stress itself (docs/model.md 9.11): the cut, then the
+        // cone and cap again, a few times in turn; each pass is a plastic flow on the stress
+        // the particle carries, so each dissipates.
+        if let (Some(t), Some(k)) = (self.tension, self.layout.damage_t) {
+            let d = [h[k], h[k + 1], h[k + 2]];
+            if t.reading == Reading::Crack && d.iter().any(|&x| x > 0.0) {
+                let cut = |s: &Sym6| t.cut(&d, s, &step.strain, self.lambda, self.mu);
+                let mut sb = cut(&c.sigma_bar);
+                for _ in 0..CRACK_PASSES {
+                    let cc = self.correct(&sb, c.kappa, c.eps_v_p);
+                    if cc.surface == Surface::Elastic {
+                        break;
+                    }
+                    c.kappa = cc.kappa;
+                    c.eps_v_p = cc.eps_v_p;
+                    sb = cut(&cc.sigma_bar);
+                }
+                if sb != c.sigma_bar {
+                    plastic = true;
+                }
+                c.sigma_bar = sb;
+                h[SIGMA_BAR..SIGMA_BAR + 6].copy_from_slice(&c.sigma_bar);
+                h[KAPPA] = c.kappa;
+                if let Some(k) = self.layout.eps_v_p {
+                    h[k] = c.eps_v_p;
                 }
             }
         }

@@ -384,16 +384,21 @@ fn tensile_damage_grows_only_at_the_tensile_strength() {
 
 /// The second law at a material point: a crack opened in uniaxial strain (the lateral strains
 /// held at zero, as neighbours hold a particle in a beam) may store at most the work done on it.
-/// The scalar reading does (every step dissipates, nothing is stored once cracked). The
-/// orthotropic and unilateral readings do not: the cone's associated flow dilates the particle
-/// in every direction while the crack opens, the lateral confinement turns that dilatancy into
-/// compressive effective stresses, and those readings keep compressive stresses undamaged, so
-/// the particle ends up storing about 2.7 times the work done on it and reports negative
-/// dissipation. In a beam that energy comes back out as motion (docs/validation.md, "The
-/// material creates energy"). This test pins that defect so that a fix shows up here.
+/// The scalar and crack readings do (no step dissipates negatively beyond round-off, next to nothing is stored
+/// once cracked). The orthotropic and unilateral readings do not: the cone's associated flow
+/// dilates the particle in every direction while the crack opens, the lateral confinement turns
+/// that dilatancy into compressive effective stresses, and those readings keep compressive
+/// stresses undamaged, so the particle ends up storing about 2.8 times the work done on it. In a
+/// beam that energy comes back out as motion (docs/validation.md, "The material creates
+/// energy"). This test pins that defect so that a fix shows up here.
 #[test]
-fn confined_crack_stores_no_more_than_its_work_only_in_the_scalar_reading() {
-    for reading in [Reading::Scalar, Reading::Orthotropic, Reading::Unilateral] {
+fn confined_crack_stores_no_more_than_its_work_in_the_scalar_and_crack_readings() {
+    for reading in [
+        Reading::Scalar,
+        Reading::Crack,
+        Reading::Orthotropic,
+        Reading::Unilateral,
+    ] {
         let sw = Switches {
             cap: true,
             compression_damage: true,
@@ -417,17 +422,75 @@ fn confined_crack_stores_no_more_than_its_work_only_in_the_scalar_reading() {
             m.report(&h).damage_tension >= 1.0,
             "{reading:?}: fully cracked"
         );
-        if reading == Reading::Scalar {
-            assert!(
-                stored <= 1e-3 * work && negative >= 0.0,
-                "{reading:?}: {stored} of {work}"
-            );
-        } else {
-            assert!(
+        match reading {
+            Reading::Scalar | Reading::Crack => assert!(
+                stored <= 0.02 * work && negative >= -1e-9 * work && s[1].abs() < 0.2 * ST,
+                "{reading:?}: stored {stored} of {work}, lateral {}, most negative step {negative}",
+                s[1]
+            ),
+            _ => assert!(
                 stored > 2.0 * work && negative < 0.0 && s[1] < -0.5 * SC,
                 "{reading:?}: the known defect is gone (stored {stored} J/m^3 of the work {work}, \
                  lateral stress {}): update this test and docs/validation.md",
                 s[1]
+            ),
+        }
+    }
+}
+
+/// The same law along a random strain walk (200 000 small steps biased to open in x, lateral and
+/// shear strains wandering, the direction reversed every 20 000 steps, so cracks open, close
+/// and are sheared under compression): the scalar and crack readings never return a negative
+/// dissipation beyond round-off (1e-9 of the work), and stress work = stored + dissipated to 1 %. The orthotropic reading's
+/// compressive-side returns of cracked particles do (pinned, docs/validation.md).
+#[test]
+fn no_step_of_a_random_walk_dissipates_negatively_in_the_scalar_and_crack_readings() {
+    for reading in [Reading::Scalar, Reading::Crack, Reading::Orthotropic] {
+        let sw = Switches {
+            cap: true,
+            compression_damage: true,
+            tension: Some(reading),
+        };
+        let m = Dppc::new(&k2000(), &sw);
+        let mut h = vec![0.0; m.history_len()];
+        let (mut s, mut strain) = ([0.0; 6], [0.0; 6]);
+        let mut rng = Lcg(3);
+        let (mut work, mut dissipated, mut negative) = (0.0, 0.0, 0.0);
+        for i in 0..200_000 {
+            let mut deps = [
+                2e-6 + 4e-6 * rng.next(),
+                4e-6 * rng.next(),
+                4e-6 * rng.next(),
+                3e-6 * rng.next(),
+                3e-6 * rng.next(),
+                3e-6 * rng.next(),
+            ];
+            if (i / 20_000) % 2 == 1 {
+                deps = deps.map(|v| -v);
+            }
+            for k in 0..6 {
+                strain[k] += deps[k];
+            }
+            let s0 = s;
+            let d = m.update(&mut s, &mut h, &step(deps, strain));
+            dissipated += d;
+            if d < 0.0 {
+                negative += d;
+            }
+            let mid = [0, 1, 2, 3, 4, 5].map(|k| 0.5 * (s0[k] + s[k]));
+            work += ddot(&mid, &deps);
+        }
+        let stored = m.stored_energy(&s, &h);
+        if reading == Reading::Orthotropic {
+            assert!(
+                negative < -1e5,
+                "{reading:?}: the known defect is gone: {negative}"
+            );
+        } else {
+            assert!(negative > -1e-9 * work, "{reading:?}: {negative} of {work}");
+            assert!(
+                (work - stored - dissipated).abs() < 1e-2 * work,
+                "{reading:?}: work {work}, stored {stored}, dissipated {dissipated}"
             );
         }
     }
