@@ -326,3 +326,55 @@ fn average_velocity_keeps_the_rebar_together() {
         gaps[0]
     );
 }
+
+/// The second law on the beam: with the crack reading (docs/model.md 9.11) the K2000 quick
+/// model's stresses do positive work and the materials' dissipation never falls, through the
+/// impact and the hinge (25 mm, 15 ms). With the default orthotropic reading the same run's
+/// dissipation falls from 10 ms on (docs/validation.md, "The material creates energy"); the
+/// quick workflow test above checks that this is reported.
+#[test]
+fn crack_reading_keeps_the_beams_dissipation_rising() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("p.bin");
+    let scene = root().join("workflows/k2000-4.4.toml");
+    run_ok(
+        "rcsph-prep",
+        &[
+            scene.to_str().unwrap(),
+            "-o",
+            p.to_str().unwrap(),
+            "--set",
+            "numerics.dx=0.025",
+            "--set",
+            "model.tension_damage=crack",
+            "--set",
+            "numerics.end_time=0.015",
+        ],
+    );
+    let run = dir.path().join("run");
+    run_ok(
+        "rcsph-solve",
+        &[
+            p.to_str().unwrap(),
+            "-o",
+            run.to_str().unwrap(),
+            "--threads",
+            "2",
+            "--quiet",
+        ],
+    );
+    let diss = column(&run, "material_dissipation_j");
+    let internal = column(&run, "internal_j");
+    let input = column(&run, "input_j");
+    let last = diss.len() - 1;
+    let tol = 1e-6 * input[last];
+    let fall = diss.windows(2).map(|w| w[0] - w[1]).fold(0.0f64, f64::max);
+    assert!(fall <= tol, "the dissipation fell by {fall} J in a step");
+    let work = internal[last] + diss[last];
+    assert!(
+        work > 0.5 * input[last] && diss[last] > 0.3 * input[last],
+        "stress work {work} J, dissipation {} J of {} J",
+        diss[last],
+        input[last]
+    );
+}
