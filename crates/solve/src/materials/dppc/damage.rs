@@ -16,6 +16,10 @@
 //! each normal effective stress that is tensile (an open crack) is scaled by its own
 //! `1 - d_k`; compressive normal stresses and every shear component are kept, so a crack loses
 //! its normal tensile stiffness only and still carries compression and shear across it.
+//! Crack reading (docs/model.md 9.11): the damage is not a scaling of the effective stress but
+//! a cut of the stress itself, the normal stress across each cracked direction held at
+//! `(1 - d_k) st` by a plastic flow along the crack normal ([`Tension::cut`]), so that the cone
+//! and the crack act on one stress and every step dissipates.
 
 use crate::materials::StrainStep;
 use rcsph_exchange::tensor::{from_matrix, principal_frame, to_matrix, Sym6};
@@ -167,7 +171,6 @@ impl Tension {
         }
     }
 
-    /// Share of the tensile capacity lost, for output: `1 - prod (1 - d_i)`.
     /// The crack reading's cut: in the principal frame of the strain (column c holds the c-th
     /// smallest principal strain, whose damage is `d[2 - c]`), a cracked direction `n` whose
     /// normal stress exceeds the softened strength `(1 - d) st` returns onto it by a plastic
@@ -199,6 +202,7 @@ impl Tension {
         from_matrix(&m)
     }
 
+    /// Share of the tensile capacity lost, for output: `1 - prod (1 - d_i)`.
     pub fn reported(d: &[f64]) -> f64 {
         1.0 - (1.0 - d[0]) * (1.0 - d[1]) * (1.0 - d[2])
     }
