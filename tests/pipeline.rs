@@ -276,6 +276,39 @@ fn largest_bar_gap(run: &Path, dx: f64) -> f64 {
     worst
 }
 
+/// `rcsph-prep workflows/k2000-4.4.toml --set S...` then `rcsph-solve --threads 2` into
+/// `dir/run`, which it returns.
+fn k2000_run(dir: &Path, sets: &[&str]) -> std::path::PathBuf {
+    let p = dir.join("p.bin");
+    let scene = root().join("workflows/k2000-4.4.toml");
+    let mut args = vec![
+        scene.to_str().unwrap().to_string(),
+        "-o".into(),
+        p.to_str().unwrap().into(),
+    ];
+    for s in sets {
+        args.push("--set".into());
+        args.push(s.to_string());
+    }
+    run_ok(
+        "rcsph-prep",
+        &args.iter().map(String::as_str).collect::<Vec<_>>(),
+    );
+    let run = dir.join("run");
+    run_ok(
+        "rcsph-solve",
+        &[
+            p.to_str().unwrap(),
+            "-o",
+            run.to_str().unwrap(),
+            "--threads",
+            "2",
+            "--quiet",
+        ],
+    );
+    run
+}
+
 /// Issue 4: the average velocity (psi = 0.3) keeps the rebar together in a coarse beam: the
 /// largest gap between neighbouring bar particles stays under 1.5 dx. The same run without it is
 /// reported beside it.
@@ -285,34 +318,10 @@ fn average_velocity_keeps_the_rebar_together() {
     let mut gaps = Vec::new();
     for avg in [true, false] {
         let dir = tempfile::tempdir().unwrap();
-        let p = dir.path().join("p.bin");
-        let scene = root().join("workflows/k2000-4.4.toml");
         let flag = format!("model.average_velocity={avg}");
-        run_ok(
-            "rcsph-prep",
-            &[
-                scene.to_str().unwrap(),
-                "-o",
-                p.to_str().unwrap(),
-                "--set",
-                "numerics.dx=0.025",
-                "--set",
-                "numerics.end_time=0.02",
-                "--set",
-                &flag,
-            ],
-        );
-        let run = dir.path().join("run");
-        run_ok(
-            "rcsph-solve",
-            &[
-                p.to_str().unwrap(),
-                "-o",
-                run.to_str().unwrap(),
-                "--threads",
-                "2",
-                "--quiet",
-            ],
+        let run = k2000_run(
+            dir.path(),
+            &["numerics.dx=0.025", "numerics.end_time=0.02", &flag],
         );
         gaps.push(largest_bar_gap(&run, dx));
     }
@@ -335,32 +344,12 @@ fn average_velocity_keeps_the_rebar_together() {
 #[test]
 fn crack_reading_keeps_the_beams_dissipation_rising() {
     let dir = tempfile::tempdir().unwrap();
-    let p = dir.path().join("p.bin");
-    let scene = root().join("workflows/k2000-4.4.toml");
-    run_ok(
-        "rcsph-prep",
+    let run = k2000_run(
+        dir.path(),
         &[
-            scene.to_str().unwrap(),
-            "-o",
-            p.to_str().unwrap(),
-            "--set",
             "numerics.dx=0.025",
-            "--set",
             "model.tension_damage=crack",
-            "--set",
             "numerics.end_time=0.015",
-        ],
-    );
-    let run = dir.path().join("run");
-    run_ok(
-        "rcsph-solve",
-        &[
-            p.to_str().unwrap(),
-            "-o",
-            run.to_str().unwrap(),
-            "--threads",
-            "2",
-            "--quiet",
         ],
     );
     let diss = column(&run, "material_dissipation_j");

@@ -30,6 +30,14 @@ fn all_on() -> Switches {
     }
 }
 
+/// Every switch on, with the given tension-damage reading.
+fn with_reading(reading: Reading) -> Switches {
+    Switches {
+        tension: Some(reading),
+        ..all_on()
+    }
+}
+
 fn step(deps: Sym6, strain: Sym6) -> StrainStep {
     StrainStep {
         deps,
@@ -399,12 +407,7 @@ fn confined_crack_stores_no_more_than_its_work_in_the_scalar_and_crack_readings(
         Reading::Orthotropic,
         Reading::Unilateral,
     ] {
-        let sw = Switches {
-            cap: true,
-            compression_damage: true,
-            tension: Some(reading),
-        };
-        let m = Dppc::new(&k2000(), &sw);
+        let m = Dppc::new(&k2000(), &with_reading(reading));
         let mut h = vec![0.0; m.history_len()];
         let (mut s, mut strain) = ([0.0; 6], [0.0; 6]);
         let (mut work, mut negative) = (0.0, 0.0f64);
@@ -446,12 +449,7 @@ fn confined_crack_stores_no_more_than_its_work_in_the_scalar_and_crack_readings(
 #[test]
 fn no_step_of_a_random_walk_dissipates_negatively_in_the_scalar_and_crack_readings() {
     for reading in [Reading::Scalar, Reading::Crack, Reading::Orthotropic] {
-        let sw = Switches {
-            cap: true,
-            compression_damage: true,
-            tension: Some(reading),
-        };
-        let m = Dppc::new(&k2000(), &sw);
+        let m = Dppc::new(&k2000(), &with_reading(reading));
         let mut h = vec![0.0; m.history_len()];
         let (mut s, mut strain) = ([0.0; 6], [0.0; 6]);
         let mut rng = Lcg(3);
