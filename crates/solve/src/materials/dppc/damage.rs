@@ -22,6 +22,7 @@
 //! and the crack act on one stress and every step dissipates.
 
 use crate::materials::StrainStep;
+use nalgebra::Matrix3;
 use rcsph_exchange::tensor::{from_matrix, principal_frame, to_matrix, Sym6};
 
 /// A principal direction takes tensile damage only where the effective stress across it is
@@ -178,12 +179,10 @@ impl Tension {
     /// `dlambda = (sigma_nn - (1 - d) st)/(lambda + 2 mu)`. Its dissipation is
     /// `(1 - d) st dlambda >= 0`, and a crack opening leaves the lateral stresses at the
     /// Poisson share of the cut instead of building compression from the cone's dilatancy.
-    pub fn cut(&self, d: &[f64], sigma: &Sym6, strain: &Sym6, lambda: f64, mu: f64) -> Sym6 {
-        // An uncracked particle (most of them, most of the time) skips the eigen-solve.
-        if d.iter().all(|&x| x <= 0.0) {
-            return *sigma;
-        }
-        let (_, v) = principal_frame(strain);
+    /// `frame` is the principal frame of the strain (`principal_frame(strain).1`), computed
+    /// once per step by the caller, which cuts several times in a step.
+    pub fn cut(&self, d: &[f64], sigma: &Sym6, frame: &Matrix3<f64>, lambda: f64, mu: f64) -> Sym6 {
+        let v = frame;
         let mut m = to_matrix(sigma);
         for c in (0..3).rev() {
             let dc = d[2 - c];

@@ -358,6 +358,16 @@ impl Material for Dppc {
                 }
             }
         }
+        // The crack reading's cuts all use the strain's principal frame: one eigen-solve per
+        // step, and none for a particle that has not cracked.
+        let crack_frame = match (self.tension, self.layout.damage_t) {
+            (Some(t), Some(k))
+                if t.reading == Reading::Crack && h[k..k + 3].iter().any(|&x| x > 0.0) =>
+            {
+                Some(rcsph_exchange::tensor::principal_frame(&step.strain).1)
+            }
+            _ => None,
+        };
         if let (Some(t), Some(k)) = (self.tension, self.layout.damage_t) {
             // The tensile strength is reached in this step: a cone (or apex) return on the
             // tensile side, or the largest principal effective stress at st. Cracks open, and
@@ -373,14 +383,9 @@ impl Material for Dppc {
             let active = cone_tension
                 || (bound >= t.st * (1.0 - 1e-9)
                     && max_principal(&c.sigma_bar) >= t.st * (1.0 - 1e-9))
-                || (t.reading == Reading::Crack
-                    && t.cut(
-                        &h[k..k + 3],
-                        &c.sigma_bar,
-                        &step.strain,
-                        self.lambda,
-                        self.mu,
-                    ) != c.sigma_bar);
+                || crack_frame.is_some_and(|v| {
+                    t.cut(&h[k..k + 3], &c.sigma_bar, &v, self.lambda, self.mu) != c.sigma_bar
+                });
             if active {
                 flags |= flag::CRACKED;
                 if t.grow(&mut h[k..k + 3], &c.sigma_bar, step) {
@@ -394,7 +399,10 @@ impl Material for Dppc {
         if let (Some(t), Some(k)) = (self.tension, self.layout.damage_t) {
             let d = [h[k], h[k + 1], h[k + 2]];
             if t.reading == Reading::Crack && d.iter().any(|&x| x > 0.0) {
-                let cut = |s: &Sym6| t.cut(&d, s, &step.strain, self.lambda, self.mu);
+                // A particle that cracks in this very step has no frame yet.
+                let v = crack_frame
+                    .unwrap_or_else(|| rcsph_exchange::tensor::principal_frame(&step.strain).1);
+                let cut = |s: &Sym6| t.cut(&d, s, &v, self.lambda, self.mu);
                 let mut sb = cut(&c.sigma_bar);
                 for _ in 0..CRACK_PASSES {
                     let cc = self.correct(&sb, c.kappa, c.eps_v_p);
