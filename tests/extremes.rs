@@ -142,6 +142,19 @@ extreme_test!(
     ],
     None
 );
+// The same with the crack reading (the default, docs/model.md 9.11-9.12), whose cut alternates
+// with the cone and cap returns.
+extreme_test!(
+    every_damage_switch_and_erosion_crack_reading,
+    [
+        "model.cap=true",
+        "model.compression_damage=true",
+        "model.tension_damage=\"crack\"",
+        "model.erosion=true",
+        "model.average_velocity=true"
+    ],
+    None
+);
 // The corrected kernel gradient with everything on: eroded particles and debris fall back to the
 // plain gradient (docs/model.md 15), and at 50 m/s the top face is shattered.
 extreme_test!(

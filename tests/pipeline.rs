@@ -53,17 +53,17 @@ fn quick_workflow_runs_end_to_end_and_balances() {
     ] {
         assert!(run.join(f).exists(), "missing {f}");
     }
-    // The known defect of the default tension damage (docs/validation.md, "The material
-    // creates energy") is reported, not hidden: the summary says the materials' dissipation
-    // went negative. When a fix makes this fail, update the docs with it.
+    // The second law over the run (docs/validation.md, "The material creates energy"): the
+    // stresses did positive work, the materials dissipated, and the summary warns of neither
+    // going negative. The orthotropic reading, the default before the crack reading, fails here
+    // (stress work -426 J by 40 ms).
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(run.join("summary.json")).unwrap()).unwrap();
     let warnings = summary["warnings"].as_array().expect("warnings list");
     assert!(
-        summary["material_dissipation_j"].as_f64().unwrap() < 0.0
-            && warnings
-                .iter()
-                .any(|w| w.as_str().unwrap().contains("dissipation is negative")),
+        summary["material_dissipation_j"].as_f64().unwrap() > 0.0
+            && summary["stress_work_j"].as_f64().unwrap() > 0.0
+            && warnings.is_empty(),
         "{summary}"
     );
     let scene =
@@ -83,8 +83,8 @@ fn quick_workflow_runs_end_to_end_and_balances() {
     );
     // The beam stops and comes back: the peak is inside the run, and by the end the deflection
     // has recovered at least half of the elastic part P_us/k that D3 step 5 expects to come
-    // back (1.6 mm for the assumed section). A beam that collapses (the reading of
-    // docs/validation.md before the orthotropic default) keeps falling and fails here.
+    // back (1.6 mm for the assumed section). A beam that collapses (the scalar reading, docs/model.md
+    // 9.10) keeps falling and fails here.
     let last = *disp.last().unwrap();
     let recovery = est.p_us / est.k;
     println!(
@@ -95,11 +95,12 @@ fn quick_workflow_runs_end_to_end_and_balances() {
         peak - last > 0.5 * recovery,
         "no recovery after the peak: peak {peak}, end {last}, P_us/k {recovery}"
     );
-    // Regression guard, not the D3 criterion (that one is the ignored test below): the 25 mm
-    // model peaks 8 % above the rigid-plastic estimate; a collapse would pass 10 %.
+    // Issue 6's criterion (D3): the peak lies between the elastic and the rigid-plastic
+    // estimates (13.7 and 63.1 mm for the assumed section; the crack reading peaks at 40.9 mm,
+    // the orthotropic one at 68.1 mm, above it).
     assert!(
-        peak < 1.1 * est.rigid_plastic,
-        "peak {peak} more than 10 % above the rigid-plastic estimate {}",
+        peak < est.rigid_plastic,
+        "peak {peak} above the rigid-plastic estimate {}",
         est.rigid_plastic
     );
 
@@ -164,28 +165,6 @@ fn quick_workflow_runs_end_to_end_and_balances() {
         .count();
     println!("cracked soffit particles near mid-span: {soffit_cracked}");
     assert!(soffit_cracked > 0, "no crack at the soffit near mid-span");
-}
-
-/// Issue 6's criterion that the 25 mm quick model does NOT meet yet: the peak below the D3
-/// rigid-plastic estimate (63.1 mm for the assumed section). Measured 68.1 mm at 42-44 ms with the
-/// orthotropic default (docs/validation.md), 8 % above. Kept so the gap stays visible:
-/// `cargo test --release -p rcsph-e2e --test pipeline -- --ignored`.
-#[test]
-#[ignore = "fails: the 25 mm K2000 quick model peaks 8 % above the rigid-plastic estimate (issue 6)"]
-fn quick_peak_is_below_the_rigid_plastic_estimate() {
-    let out = tempfile::tempdir().unwrap();
-    assert!(make_quick(out.path(), &[]).success(), "make quick failed");
-    let run = out.path().join("quick/run");
-    let scene =
-        rcsph_exchange::Scene::from_file(&root().join("workflows/k2000-4.4.toml"), &[]).unwrap();
-    let est = energy_balance(&scene);
-    let disp = column(&run, "midspan_disp_m");
-    let peak = disp.iter().cloned().fold(f64::MIN, f64::max);
-    assert!(
-        peak < est.rigid_plastic,
-        "peak {peak} above the rigid-plastic estimate {}",
-        est.rigid_plastic
-    );
 }
 
 /// Issue 6: SIGKILL the solver mid-run, run the workflow again, get the uninterrupted history.
@@ -338,9 +317,10 @@ fn average_velocity_keeps_the_rebar_together() {
 
 /// The second law on the beam: with the crack reading (docs/model.md 9.11) the K2000 quick
 /// model's stresses do positive work and the materials' dissipation never falls, through the
-/// impact and the hinge (25 mm, 15 ms). With the default orthotropic reading the same run's
-/// dissipation falls from 10 ms on (docs/validation.md, "The material creates energy"); the
-/// quick workflow test above checks that this is reported.
+/// impact and the hinge (25 mm, 15 ms). With the orthotropic reading (the default before
+/// docs/model.md 9.12) the same run's dissipation falls from 10 ms on (docs/validation.md,
+/// "The material creates energy"). The scene sets the reading, so the test holds whatever the
+/// default.
 #[test]
 fn crack_reading_keeps_the_beams_dissipation_rising() {
     let dir = tempfile::tempdir().unwrap();

@@ -43,10 +43,10 @@ endef
 K2000_LEVELS := 0.005,0.01
 S800_LEVELS  := 0.004,0.008,0.011
 
-# The main command: 25 mm particles, half model, long enough for the peak (about 42 ms) and
-# the elastic recovery after it.
+# The main command: 25 mm particles, half model, long enough for the peak (about 22 ms with
+# the crack reading) and the rebound after it.
 # QUICK_END and QUICK_EXTRA let tests run shorter or with more checkpoints.
-QUICK_END ?= 0.055
+QUICK_END ?= 0.04
 QUICK_EXTRA ?=
 QUICK_SET := numerics.dx=0.025 numerics.end_time=$(QUICK_END) output.frame_every=0.002 output.checkpoint_every=0.01 $(QUICK_EXTRA)
 $(eval $(call case,quick,k2000-4.4.toml,$(QUICK_SET),$(K2000_LEVELS)))

@@ -17,6 +17,14 @@ K2000 section (150 x 250 mm) unless given.
                                    section and more than 0.2 m from mid-span
   probe.py overstrength RUN        concrete particles whose largest principal stress exceeds st:
                                    how many, how many cracked, the largest, their median damage
+  probe.py bars RUN DX             along the first bottom bar from mid-span: the spacing to the
+                                   next bar particle (in dx), sigma_xx of the cell and its plastic
+                                   strain, every frame (pairing shows as alternating spacings)
+  probe.py pairs RUN DX [ETA]      the force that the SPH pair sums carry across the planes
+                                   between particle columns (x < 0.25 m): the bottom's (z < 0.1 m)
+                                   split into steel-steel, steel-concrete and concrete-concrete
+                                   pairs, the total, and the moment about mid-depth; pair force
+                                   m_a m_b (s_a/rho_a^2 + s_b/rho_b^2) grad W, no viscosity
 """
 import glob
 import sys
@@ -110,6 +118,57 @@ def overstrength(run, st=3.16e6):
               % (over.sum(), (over & (d["cracked"] > 0)).sum(), w[conc].max() / 1e6, med))
 
 
+def bars(run, dx, rows=14):
+    for name, x0, d in frames(run):
+        steel = np.where((d["tag"].ravel() == 1) & (x0[:, 2] < 0.1) & (x0[:, 1] < 0))[0]
+        y = np.unique(np.round(x0[steel, 1], 4))[0]
+        ids = steel[np.abs(x0[steel, 1] - y) < 1e-4]
+        ids = ids[np.argsort(x0[ids, 0])]
+        p = x0 + d["displacement"]
+        gap = np.linalg.norm(np.diff(p[ids], axis=0), axis=1) / dx
+        sxx = d["stress"].reshape(-1, 9)[ids, 0] / 1e6
+        print(name, " ".join("%.2f(%.0f,%.4f)" % (gap[k], sxx[k], d["plastic_strain"][ids[k]])
+                             for k in range(min(rows, len(gap)))))
+
+
+def pairs(run, dx, eta=1.3, depth=0.25):
+    h = eta * dx
+    first = next(frames(run))[2]
+    mass = first["density"] * dx ** 3  # frame 0: the initial density times the cell volume
+
+    def grad_factor(r):
+        q = r / h
+        dq = np.where(q < 1, -2 * q + 1.5 * q * q, np.where(q < 2, -0.5 * (2 - q) ** 2, 0.0))
+        return 3 / (2 * np.pi) / h ** 4 * dq / np.maximum(r, 1e-12)
+
+    for name, x0, d in frames(run):
+        p = x0 + d["displacement"]
+        a = d["stress"].reshape(-1, 3, 3) / (d["density"] ** 2)[:, None, None]
+        tag = d["tag"].ravel()
+        live = d["eroded"].ravel() == 0
+        cols = np.unique(np.round(x0[:, 0], 5))
+        cols = cols[cols >= 0]
+        out = []
+        for k in range(len(cols) - 1):
+            xc = 0.5 * (cols[k] + cols[k + 1])
+            if xc > 0.25:
+                break
+            left = np.where((x0[:, 0] < xc) & (x0[:, 0] > xc - 2.5 * h) & live)[0]
+            right = np.where((x0[:, 0] > xc) & (x0[:, 0] < xc + 2.5 * h) & live)[0]
+            rab = p[left][:, None, :] - p[right][None, :, :]
+            g = grad_factor(np.linalg.norm(rab, axis=2))[:, :, None] * rab
+            f = np.einsum("ijab,ijb->ija", a[left][:, None] + a[right][None, :], g)
+            fx = (mass[left][:, None] * mass[right][None, :]) * f[:, :, 0]
+            zm = 0.5 * (p[left][:, None, 2] + p[right][None, :, 2])
+            s_l, s_r = tag[left][:, None] == 1, tag[right][None, :] == 1
+            bottom = zm < 0.1
+            kinds = [s_l & s_r, s_l ^ s_r, ~s_l & ~s_r]
+            out.append("x=%.1f mm: bottom %s kN, total %.1f kN, M %.2f kN m" % (
+                xc * 1e3, "/".join("%.1f" % (fx[kd & bottom].sum() / 1e3) for kd in kinds),
+                fx.sum() / 1e3, np.sum(fx * (zm - 0.5 * depth)) / 1e3))
+        print(name, " | ".join(out))
+
+
 if __name__ == "__main__":
     cmd, args = sys.argv[1], sys.argv[2:]
     if cmd == "yielded":
@@ -124,5 +183,9 @@ if __name__ == "__main__":
         crushed(args[0])
     elif cmd == "overstrength":
         overstrength(args[0])
+    elif cmd == "bars":
+        bars(args[0], float(args[1]))
+    elif cmd == "pairs":
+        pairs(args[0], float(args[1]), *map(float, args[2:]))
     else:
         sys.exit(__doc__)

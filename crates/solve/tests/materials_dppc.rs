@@ -169,10 +169,12 @@ fn compressive_damage_reaches_one_at_sqrt_eps_cru_and_stress_stays_zero() {
 /// A property of METHOD.md's reading, pinned so that a change to it is deliberate: the squared
 /// law `D = (eps_v^p)^2 / eps_cru` does not see the sign of `eps_v^p`, so a particle that has
 /// touched the cap once and then opens (the apex flow of a crack is dilatant) is counted as
-/// crushed with a positive plastic volume. Every crushed particle of the 16.7 mm K2000 beam is of
-/// this kind (docs/validation.md, "Why the finer beam runs away", item 6).
+/// crushed with a positive plastic volume. Every crushed particle of the 16.7 mm K2000 beam
+/// with the orthotropic reading was of this kind (docs/validation.md, "Why the finer beam runs
+/// away", item 6). The crack reading (the default, docs/model.md 9.12) cuts the opening's
+/// tension before the cone flows at its apex, so the same path never crushes.
 #[test]
-fn dilatancy_after_cap_onset_counts_as_crushing() {
+fn dilatancy_after_cap_onset_counts_as_crushing_except_in_the_crack_reading() {
     let eps_cru = K2000_E / K2000_SC / 10000.0;
     let segs = [
         // Hydrostatic compression to eps_v = -2e-3, past the cap at I1 = -1.25 sc (-1.28e-3).
@@ -180,26 +182,37 @@ fn dilatancy_after_cap_onset_counts_as_crushing() {
         // Then hydrostatic opening to eps_v = +0.9.
         Segment::strain(3000, [0.3, 0.3, 0.3, 0.0, 0.0, 0.0]),
     ];
-    let rows = drive(&dppc(k2000()), &Model::default(), 0.01, &segs);
-    let onset = rows
-        .iter()
-        .find(|r| r.eps_v_p < 0.0)
-        .expect("the cap yields");
-    assert!(onset.step <= 200 && onset.flags & flag::CRUSHED == 0);
-    let crushed = rows
-        .iter()
-        .find(|r| r.flags & flag::CRUSHED != 0)
-        .expect("crushed by opening");
-    assert!(
-        crushed.step > 200,
-        "crushed while opening, step {}",
-        crushed.step
-    );
-    assert!(
-        crushed.eps_v_p >= eps_cru.sqrt() && crushed.strain[0] > 0.0,
-        "eps_v_p {} at crushing",
-        crushed.eps_v_p
-    );
+    let reading = |tension_damage| Model {
+        tension_damage,
+        ..Model::default()
+    };
+    for tension_damage in [TensionDamage::Orthotropic, TensionDamage::Crack] {
+        let rows = drive(&dppc(k2000()), &reading(tension_damage), 0.01, &segs);
+        let onset = rows
+            .iter()
+            .find(|r| r.eps_v_p < 0.0)
+            .expect("the cap yields");
+        assert!(onset.step <= 200 && onset.flags & flag::CRUSHED == 0);
+        let crushed = rows.iter().find(|r| r.flags & flag::CRUSHED != 0);
+        if tension_damage == TensionDamage::Crack {
+            assert!(
+                crushed.is_none(),
+                "crack reading crushed by opening: {crushed:?}"
+            );
+            continue;
+        }
+        let crushed = crushed.expect("crushed by opening");
+        assert!(
+            crushed.step > 200,
+            "crushed while opening, step {}",
+            crushed.step
+        );
+        assert!(
+            crushed.eps_v_p >= eps_cru.sqrt() && crushed.strain[0] > 0.0,
+            "eps_v_p {} at crushing",
+            crushed.eps_v_p
+        );
+    }
 }
 
 /// Uniaxial tension of the S800 mortar at particle size `dx`: returns the rows.
@@ -218,7 +231,11 @@ fn uniaxial_tension_softens_linearly_and_dissipates_g_f_per_crack_area() {
     let st = S800_ST;
     let eps_0 = st / S800_E;
     for dx in [0.005, 0.01] {
-        for reading in [TensionDamage::Scalar, TensionDamage::Orthotropic] {
+        for reading in [
+            TensionDamage::Scalar,
+            TensionDamage::Orthotropic,
+            TensionDamage::Crack,
+        ] {
             let model = Model {
                 tension_damage: reading,
                 ..Model::default()
@@ -261,7 +278,8 @@ fn uniaxial_tension_softens_linearly_and_dissipates_g_f_per_crack_area() {
 #[test]
 fn biaxial_tension_cracks_and_softens() {
     // The cone caps equal biaxial tension below st; the onset "cone yields with I1 > 0"
-    // (docs/model.md) still cracks it, and both directions soften to zero.
+    // (docs/model.md) still cracks it, and both directions soften to zero (the orthotropic and
+    // the crack readings).
     let spec = k2000();
     let dx = 0.01;
     let eps_crc = 2.0 * 50.0 / (K2000_ST * dx);
@@ -271,17 +289,37 @@ fn biaxial_tension_cracks_and_softens() {
         free: [false, false, true, true, true, true],
         rotation: [0.0; 3],
     };
-    let rows = drive(&dppc(spec), &Model::default(), dx, &[seg]);
-    let a = (K2000_SC - K2000_ST) / (3f64.sqrt() * (K2000_SC + K2000_ST));
-    let cap = K2000_ST * (a + 1.0 / 3f64.sqrt()) / (2.0 * a + 1.0 / 3f64.sqrt());
-    let peak = rows.iter().map(|r| r.stress[0]).fold(f64::MIN, f64::max);
-    assert!(
-        peak <= cap * (1.0 + 1e-9) && peak > 0.99 * cap,
-        "{peak} vs {cap}"
-    );
-    let last = rows.last().unwrap();
-    assert!(last.flags & flag::CRACKED != 0);
-    assert!(last.stress[0].abs() < 1e-9 * K2000_ST && last.stress[1].abs() < 1e-9 * K2000_ST);
+    for reading in [TensionDamage::Orthotropic, TensionDamage::Crack] {
+        let model = Model {
+            tension_damage: reading,
+            ..Model::default()
+        };
+        let rows = drive(&dppc(spec.clone()), &model, dx, &[seg.clone()]);
+        let a = (K2000_SC - K2000_ST) / (3f64.sqrt() * (K2000_SC + K2000_ST));
+        let cap = K2000_ST * (a + 1.0 / 3f64.sqrt()) / (2.0 * a + 1.0 / 3f64.sqrt());
+        let peak = rows.iter().map(|r| r.stress[0]).fold(f64::MIN, f64::max);
+        assert!(
+            peak <= cap * (1.0 + 1e-9) && peak > 0.99 * cap,
+            "{peak} vs {cap}"
+        );
+        let last = rows.last().unwrap();
+        assert!(last.flags & flag::CRACKED != 0);
+        if reading == TensionDamage::Crack {
+            // No tension is left; the last cut along x leaves its Poisson share as a little
+            // compression across the y crack, which a crack carries (-8.6 kPa, 0.3 % of st).
+            assert!(
+                last.stress[0] < 1e-9 * K2000_ST
+                    && last.stress[1] < 1e-9 * K2000_ST
+                    && last.stress[0].min(last.stress[1]) > -0.01 * K2000_ST,
+                "{:?}",
+                last.stress
+            );
+        } else {
+            assert!(
+                last.stress[0].abs() < 1e-9 * K2000_ST && last.stress[1].abs() < 1e-9 * K2000_ST
+            );
+        }
+    }
 }
 
 #[test]

@@ -97,8 +97,7 @@ pub enum TensionDamage {
     /// `phi_t = phi_x phi_y phi_z` scales the whole stress (METHOD.md's default reading).
     Scalar,
     /// Each principal tensile stress scaled by its own `phi_i^2`; compression and shear kept
-    /// (the default here: docs/model.md 9.10).
-    #[default]
+    /// (docs/model.md 9.10; it makes energy under confinement, section 6).
     Orthotropic,
     /// Cracks close under compression: the tensile principal values of the effective stress
     /// are scaled by `phi_t`, the compressive ones kept (docs/model.md 9).
@@ -106,7 +105,8 @@ pub enum TensionDamage {
     /// A smeared crack: the normal stress across each cracked direction of the strain frame is
     /// cut to the softened strength `(1 - d) st` by a plastic flow along the crack normal, on
     /// the stress itself, so plasticity and damage see one stress and every step dissipates
-    /// (docs/model.md 9.11).
+    /// (docs/model.md 9.11; the default here, 9.12).
+    #[default]
     Crack,
 }
 
@@ -171,7 +171,7 @@ impl Default for Model {
             symmetry: Symmetry::None,
             cap: true,
             compression_damage: true,
-            tension_damage: TensionDamage::Orthotropic,
+            tension_damage: TensionDamage::Crack,
             average_velocity: true,
             psi: 0.3,
             erosion: false,
