@@ -54,6 +54,12 @@ impl History {
 
     /// Parses the text of a history file; `path` is only used in messages.
     pub fn parse(text: &str, path: &Path) -> Result<History> {
+        // The solver ends every row with a newline; text after the last one is a row it is
+        // writing now, so a run being watched while it goes reads up to its last whole row.
+        let text = match text.rfind('\n') {
+            Some(end) if end + 1 < text.len() => &text[..end + 1],
+            _ => text,
+        };
         let mut lines = text
             .lines()
             .enumerate()
@@ -263,6 +269,25 @@ mod tests {
         assert_eq!(h.column(col::MIDSPAN), &[0.0, 0.002]);
         assert_eq!(h.get("extra_col").unwrap(), &[7.0, 8.0]);
         assert_eq!(h.rows(), 2);
+    }
+
+    #[test]
+    fn a_row_being_written_is_left_out_and_a_short_whole_row_is_named() {
+        let whole = format!(
+            "{HEADER}\n{}\n{}\n",
+            row(0, 0.0, 0.0, 0.0),
+            row(1, 1e-3, 0.002, 5.0)
+        );
+        let live = format!("{whole}2,2e-3,1e-6,0.0");
+        let h = History::parse(&live, Path::new("h.csv")).unwrap();
+        assert_eq!(h.rows(), 2);
+        assert_eq!(h.column(col::MIDSPAN), &[0.0, 0.002]);
+        // The same short row ended by a newline is a broken file, and the message says where.
+        let broken = format!("{live}\n");
+        let e = History::parse(&broken, Path::new("h.csv"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("line 4: 4 fields, the header has 13"), "{e}");
     }
 
     #[test]
