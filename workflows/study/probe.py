@@ -20,11 +20,13 @@ K2000 section (150 x 250 mm) unless given.
   probe.py bars RUN DX             along the first bottom bar from mid-span: the spacing to the
                                    next bar particle (in dx), sigma_xx of the cell and its plastic
                                    strain, every frame (pairing shows as alternating spacings)
-  probe.py pairs RUN DX [ETA]      the force that the SPH pair sums carry across the planes
+  probe.py pairs RUN DX [ETA] [EPS] the force that the SPH pair sums carry across the planes
                                    between particle columns (x < 0.25 m): the bottom's (z < 0.1 m)
                                    split into steel-steel, steel-concrete and concrete-concrete
                                    pairs, the total, and the moment about mid-depth; pair force
-                                   m_a m_b (s_a/rho_a^2 + s_b/rho_b^2) grad W, no viscosity
+                                   m_a m_b (s_a/rho_a^2 + s_b/rho_b^2) grad W, no viscosity;
+                                   EPS > 0: with Monaghan's artificial stress of that epsilon
+                                   (n = 4), as `model.artificial_stress` adds it
 """
 import glob
 import sys
@@ -131,7 +133,21 @@ def bars(run, dx, rows=14):
                              for k in range(min(rows, len(gap)))))
 
 
-def pairs(run, dx, eta=1.3, depth=0.25):
+def kernel(r, h):
+    q = r / h
+    w = np.where(q < 1, 2 / 3 - q * q + 0.5 * q ** 3, np.where(q < 2, (2 - q) ** 3 / 6, 0.0))
+    return 3 / (2 * np.pi * h ** 3) * w
+
+
+def artificial(stress, rho, eps):
+    """Monaghan's R_a = Q diag(-eps s_i / rho^2 for tensile s_i) Q^T, per particle."""
+    s = stress.reshape(-1, 3, 3)
+    w, q = np.linalg.eigh(s)
+    r = np.where(w > 0, -eps * w / (rho ** 2)[:, None], 0.0)
+    return np.einsum("nij,nj,nkj->nik", q, r, q)
+
+
+def pairs(run, dx, eta=1.3, eps=0.0, depth=0.25):
     h = eta * dx
     first = next(frames(run))[2]
     mass = first["density"] * dx ** 3  # frame 0: the initial density times the cell volume
@@ -144,6 +160,7 @@ def pairs(run, dx, eta=1.3, depth=0.25):
     for name, x0, d in frames(run):
         p = x0 + d["displacement"]
         a = d["stress"].reshape(-1, 3, 3) / (d["density"] ** 2)[:, None, None]
+        art = artificial(d["stress"], d["density"], eps) if eps > 0 else None
         tag = d["tag"].ravel()
         live = d["eroded"].ravel() == 0
         cols = np.unique(np.round(x0[:, 0], 5))
@@ -157,7 +174,11 @@ def pairs(run, dx, eta=1.3, depth=0.25):
             right = np.where((x0[:, 0] > xc) & (x0[:, 0] < xc + 2.5 * h) & live)[0]
             rab = p[left][:, None, :] - p[right][None, :, :]
             g = grad_factor(np.linalg.norm(rab, axis=2))[:, :, None] * rab
-            f = np.einsum("ijab,ijb->ija", a[left][:, None] + a[right][None, :], g)
+            pair = a[left][:, None] + a[right][None, :]
+            if eps > 0:
+                fn = (kernel(np.linalg.norm(rab, axis=2), h) / kernel(dx, h)) ** 4
+                pair = pair + (art[left][:, None] + art[right][None, :]) * fn[:, :, None, None]
+            f = np.einsum("ijab,ijb->ija", pair, g)
             fx = (mass[left][:, None] * mass[right][None, :]) * f[:, :, 0]
             zm = 0.5 * (p[left][:, None, 2] + p[right][None, :, 2])
             s_l, s_r = tag[left][:, None] == 1, tag[right][None, :] == 1

@@ -78,7 +78,12 @@ fn cases() -> Vec<(&'static str, &'static str, Model)> {
             },
         ),
         (
-            "dppc + cap + damages, orthotropic (default)",
+            "dppc + cap + damages, crack (default)",
+            DPPC,
+            concrete(TensionDamage::Crack),
+        ),
+        (
+            "dppc + cap + damages, orthotropic",
             DPPC,
             concrete(TensionDamage::Orthotropic),
         ),
@@ -105,6 +110,14 @@ fn cases() -> Vec<(&'static str, &'static str, Model)> {
             ELASTIC,
             Model {
                 erosion: true,
+                ..off.clone()
+            },
+        ),
+        (
+            "elastic + artificial stress",
+            ELASTIC,
+            Model {
+                artificial_stress: true,
                 ..off
             },
         ),
