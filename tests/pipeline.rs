@@ -221,9 +221,9 @@ fn killed_run_resumes_to_the_same_history() {
     assert!(a == b, "resumed history differs from the uninterrupted one");
 }
 
-/// Largest distance between neighbouring particles of one main bar (neighbours in the initial
-/// lattice along x), over every bar, in units of dx, in the last frame of `run`.
-fn largest_bar_gap(run: &Path, dx: f64) -> f64 {
+/// Distances between neighbouring particles of each main bar (neighbours in the initial lattice
+/// along x), in units of dx, in the last frame of `run`: one list per bar, from mid-span out.
+fn bar_spacings(run: &Path, dx: f64) -> Vec<Vec<f64>> {
     let last = std::fs::read_dir(run.join("frames")).unwrap().count() - 1;
     let f: rcsph_exchange::Frame = rcsph_exchange::codec::read_file(
         rcsph_exchange::FileKind::Frame,
@@ -241,18 +241,31 @@ fn largest_bar_gap(run: &Path, dx: f64) -> f64 {
         let key = ((x0[1] / dx).round() as i64, (x0[2] / dx).round() as i64);
         bars.entry(key).or_default().push((x0[0], f.position[i]));
     }
-    let mut worst = 0.0f64;
-    for line in bars.values_mut() {
-        line.sort_by(|a, b| a.0.total_cmp(&b.0));
-        for w in line.windows(2) {
-            let d = (0..3)
-                .map(|k| (w[1].1[k] - w[0].1[k]).powi(2))
-                .sum::<f64>()
-                .sqrt();
-            worst = worst.max(d / dx);
-        }
-    }
-    worst
+    bars.into_values()
+        .map(|mut line| {
+            line.sort_by(|a, b| a.0.total_cmp(&b.0));
+            line.windows(2)
+                .map(|w| {
+                    let d2: f64 = (0..3).map(|k| (w[1].1[k] - w[0].1[k]).powi(2)).sum();
+                    d2.sqrt() / dx
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// Largest spacing of [`bar_spacings`]: a bar that comes apart.
+fn largest_bar_gap(spacings: &[Vec<f64>]) -> f64 {
+    spacings.iter().flatten().fold(0.0, |a: f64, &b| a.max(b))
+}
+
+/// Largest difference between consecutive spacings of one bar: particles drawn together in
+/// pairs (the tensile instability) read short, long, short, long.
+fn bar_pairing(spacings: &[Vec<f64>]) -> f64 {
+    spacings
+        .iter()
+        .flat_map(|line| line.windows(2).map(|w| (w[1] - w[0]).abs()))
+        .fold(0.0, f64::max)
 }
 
 /// `rcsph-prep workflows/k2000-4.4.toml --set S...` then `rcsph-solve --threads 2` into
@@ -290,28 +303,40 @@ fn k2000_run(dir: &Path, sets: &[&str]) -> std::path::PathBuf {
 
 /// Issue 4: the average velocity (psi = 0.3) keeps the rebar together in a coarse beam: the
 /// largest gap between neighbouring bar particles stays under 1.5 dx. The same run without it is
-/// reported beside it.
+/// reported beside it. And the artificial stress of the workflow scene (docs/model.md 9.13)
+/// keeps the bottom bars' particles from pairing up in tension: without it their spacings
+/// alternate (0.85 / 1.20 dx at 25 mm, 0.6 / 1.5 dx at 16.7 mm; docs/validation.md).
 #[test]
-fn average_velocity_keeps_the_rebar_together() {
+fn average_velocity_and_artificial_stress_keep_the_bars_whole() {
     let dx = 0.025;
-    let mut gaps = Vec::new();
-    for avg in [true, false] {
+    let spacings = |flag: &str| {
         let dir = tempfile::tempdir().unwrap();
-        let flag = format!("model.average_velocity={avg}");
         let run = k2000_run(
             dir.path(),
-            &["numerics.dx=0.025", "numerics.end_time=0.02", &flag],
+            &["numerics.dx=0.025", "numerics.end_time=0.02", flag],
         );
-        gaps.push(largest_bar_gap(&run, dx));
-    }
+        bar_spacings(&run, dx)
+    };
+    let scene = spacings("model.average_velocity=true");
+    let no_average = spacings("model.average_velocity=false");
+    let no_artificial = spacings("model.artificial_stress=false");
+    let gaps = [&scene, &no_average].map(|s| largest_bar_gap(s));
+    let pairing = [&scene, &no_artificial].map(|s| bar_pairing(s));
     println!(
-        "largest main-bar gap at 20 ms: {:.3} dx with psi = 0.3, {:.3} dx without",
-        gaps[0], gaps[1]
+        "largest main-bar gap at 20 ms: {:.3} dx with psi = 0.3, {:.3} dx without; \
+         pairing {:.3} dx with the artificial stress, {:.3} dx without",
+        gaps[0], gaps[1], pairing[0], pairing[1]
     );
     assert!(
         gaps[0] < 1.5,
         "bar particles separate with the average velocity: {:.3} dx",
         gaps[0]
+    );
+    assert!(
+        pairing[0] < 0.15 && pairing[1] > 0.25,
+        "pairing {:.3} dx with the artificial stress, {:.3} dx without",
+        pairing[0],
+        pairing[1]
     );
 }
 
