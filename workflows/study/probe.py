@@ -149,8 +149,11 @@ def artificial(stress, rho, eps):
 
 def pairs(run, dx, eta=1.3, eps=0.0, depth=0.25):
     h = eta * dx
-    first = next(frames(run))[2]
-    mass = first["density"] * dx ** 3  # frame 0: the initial density times the cell volume
+    first = glob.glob(run + "/vtk/frame_0000.vtu")
+    if not first:
+        sys.exit("pairs needs frame 0 for the masses: rcsph-post RUN --frames all (or 0,...)")
+    # The initial density times the cell volume.
+    mass = meshio.read(first[0]).point_data["density"] * dx ** 3
 
     def grad_factor(r):
         q = r / h
