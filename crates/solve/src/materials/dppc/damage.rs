@@ -182,23 +182,33 @@ impl Tension {
     /// `frame` is the principal frame of the strain (`principal_frame(strain).1`), computed
     /// once per step by the caller, which cuts several times in a step.
     pub fn cut(&self, d: &[f64], sigma: &Sym6, frame: &Matrix3<f64>, lambda: f64, mu: f64) -> Sym6 {
-        let v = frame;
         let mut m = to_matrix(sigma);
         for c in (0..3).rev() {
-            let dc = d[2 - c];
-            if dc <= 0.0 {
-                continue;
-            }
-            let n = v.column(c).into_owned();
-            let snn = (n.transpose() * m * n)[0];
-            let ft = self.st * (1.0 - dc);
-            if snn > ft {
-                let dl = (snn - ft) / (lambda + 2.0 * mu);
-                m -= nalgebra::Matrix3::identity() * (lambda * dl)
-                    + n * n.transpose() * (2.0 * mu * dl);
+            if let Some(excess) = self.excess(d[2 - c], &m, frame, c) {
+                let n = frame.column(c);
+                let dl = excess / (lambda + 2.0 * mu);
+                m -= Matrix3::identity() * (lambda * dl) + n * n.transpose() * (2.0 * mu * dl);
             }
         }
         from_matrix(&m)
+    }
+
+    /// Whether [`Self::cut`] acts on `sigma`: a cracked direction of `frame` whose normal stress
+    /// exceeds its softened strength. Until the first direction is cut the stress is unchanged,
+    /// so this is the cut's own test on its input, without the returns.
+    pub fn cut_acts(&self, d: &[f64], sigma: &Sym6, frame: &Matrix3<f64>) -> bool {
+        let m = to_matrix(sigma);
+        (0..3).any(|c| self.excess(d[2 - c], &m, frame, c).is_some())
+    }
+
+    /// `sigma_nn - (1 - d) st` across column `c` of `frame` where it is positive and `d > 0`.
+    fn excess(&self, d: f64, m: &Matrix3<f64>, frame: &Matrix3<f64>, c: usize) -> Option<f64> {
+        if d <= 0.0 {
+            return None;
+        }
+        let n = frame.column(c);
+        let excess = (n.transpose() * m * n)[0] - self.st * (1.0 - d);
+        (excess > 0.0).then_some(excess)
     }
 
     /// Share of the tensile capacity lost, for output: `1 - prod (1 - d_i)`.

@@ -28,6 +28,7 @@ use super::{compliance, dissipation, hooke, lame, rotate, Material, PointReport,
 use cap::Cap;
 use cone::Cone;
 use damage::{Compression, Reading, Tension};
+use nalgebra::Matrix3;
 use rcsph_exchange::frame::flag;
 use rcsph_exchange::scene::{Model, TensionDamage};
 use rcsph_exchange::tensor::{deviator, j2, max_principal, trace, Sym6};
@@ -204,6 +205,32 @@ impl Dppc {
 
     fn flags(&self, h: &[f64]) -> u8 {
         self.layout.flags.map_or(0, |k| h[k] as u8)
+    }
+
+    /// The crack reading's return: the cut, then the cone and cap again, up to `CRACK_PASSES`
+    /// times in turn; each pass is a plastic flow on the stress the particle carries, so each
+    /// dissipates. Updates `c` and says whether the stress changed.
+    fn cut_in_turn(
+        &self,
+        t: &Tension,
+        d: &[f64; 3],
+        frame: &Matrix3<f64>,
+        c: &mut Corrected,
+    ) -> bool {
+        let cut = |s: &Sym6| t.cut(d, s, frame, self.lambda, self.mu);
+        let mut sb = cut(&c.sigma_bar);
+        for _ in 0..CRACK_PASSES {
+            let cc = self.correct(&sb, c.kappa, c.eps_v_p);
+            if cc.surface == Surface::Elastic {
+                break;
+            }
+            c.kappa = cc.kappa;
+            c.eps_v_p = cc.eps_v_p;
+            sb = cut(&cc.sigma_bar);
+        }
+        let changed = sb != c.sigma_bar;
+        c.sigma_bar = sb;
+        changed
     }
 
     /// Plastic corrector of a trial effective stress (the return map of cone, apex, cap and
@@ -383,9 +410,7 @@ impl Material for Dppc {
             let active = cone_tension
                 || (bound >= t.st * (1.0 - 1e-9)
                     && max_principal(&c.sigma_bar) >= t.st * (1.0 - 1e-9))
-                || crack_frame.is_some_and(|v| {
-                    t.cut(&h[k..k + 3], &c.sigma_bar, &v, self.lambda, self.mu) != c.sigma_bar
-                });
+                || crack_frame.is_some_and(|v| t.cut_acts(&h[k..k + 3], &c.sigma_bar, &v));
             if active {
                 flags |= flag::CRACKED;
                 if t.grow(&mut h[k..k + 3], &c.sigma_bar, step) {
@@ -393,30 +418,16 @@ impl Material for Dppc {
                 }
             }
         }
-        // The crack reading cuts the stress itself (docs/model.md 9.11): the cut, then the
-        // cone and cap again, a few times in turn; each pass is a plastic flow on the stress
-        // the particle carries, so each dissipates.
+        // The crack reading cuts the stress itself (docs/model.md 9.11).
         if let (Some(t), Some(k)) = (self.tension, self.layout.damage_t) {
             let d = [h[k], h[k + 1], h[k + 2]];
             if t.reading == Reading::Crack && d.iter().any(|&x| x > 0.0) {
                 // A particle that cracks in this very step has no frame yet.
-                let v = crack_frame
+                let frame = crack_frame
                     .unwrap_or_else(|| rcsph_exchange::tensor::principal_frame(&step.strain).1);
-                let cut = |s: &Sym6| t.cut(&d, s, &v, self.lambda, self.mu);
-                let mut sb = cut(&c.sigma_bar);
-                for _ in 0..CRACK_PASSES {
-                    let cc = self.correct(&sb, c.kappa, c.eps_v_p);
-                    if cc.surface == Surface::Elastic {
-                        break;
-                    }
-                    c.kappa = cc.kappa;
-                    c.eps_v_p = cc.eps_v_p;
-                    sb = cut(&cc.sigma_bar);
-                }
-                if sb != c.sigma_bar {
+                if self.cut_in_turn(&t, &d, &frame, &mut c) {
                     plastic = true;
                 }
-                c.sigma_bar = sb;
                 h[SIGMA_BAR..SIGMA_BAR + 6].copy_from_slice(&c.sigma_bar);
                 h[KAPPA] = c.kappa;
                 if let Some(k) = self.layout.eps_v_p {
