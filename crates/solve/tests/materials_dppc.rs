@@ -182,12 +182,13 @@ fn dilatancy_after_cap_onset_counts_as_crushing_except_in_the_crack_reading() {
         // Then hydrostatic opening to eps_v = +0.9.
         Segment::strain(3000, [0.3, 0.3, 0.3, 0.0, 0.0, 0.0]),
     ];
-    let reading = |tension_damage| Model {
-        tension_damage,
-        ..Model::default()
-    };
     for tension_damage in [TensionDamage::Orthotropic, TensionDamage::Crack] {
-        let rows = drive(&dppc(k2000()), &reading(tension_damage), 0.01, &segs);
+        let rows = drive(
+            &dppc(k2000()),
+            &switches(true, true, tension_damage),
+            0.01,
+            &segs,
+        );
         let onset = rows
             .iter()
             .find(|r| r.eps_v_p < 0.0)
@@ -236,11 +237,7 @@ fn uniaxial_tension_softens_linearly_and_dissipates_g_f_per_crack_area() {
             TensionDamage::Orthotropic,
             TensionDamage::Crack,
         ] {
-            let model = Model {
-                tension_damage: reading,
-                ..Model::default()
-            };
-            let rows = tension(dx, &model, 1.0);
+            let rows = tension(dx, &switches(true, true, reading), 1.0);
             let eps_crc = 2.0 * 50.0 / (st * dx);
             let peak = rows.iter().map(|r| r.stress[0]).fold(f64::MIN, f64::max);
             assert!(
@@ -290,11 +287,8 @@ fn biaxial_tension_cracks_and_softens() {
         rotation: [0.0; 3],
     };
     for reading in [TensionDamage::Orthotropic, TensionDamage::Crack] {
-        let model = Model {
-            tension_damage: reading,
-            ..Model::default()
-        };
-        let rows = drive(&dppc(spec.clone()), &model, dx, &[seg.clone()]);
+        let model = switches(true, true, reading);
+        let rows = drive(&dppc(spec.clone()), &model, dx, &[seg]);
         let a = (K2000_SC - K2000_ST) / (3f64.sqrt() * (K2000_SC + K2000_ST));
         let cap = K2000_ST * (a + 1.0 / 3f64.sqrt()) / (2.0 * a + 1.0 / 3f64.sqrt());
         let peak = rows.iter().map(|r| r.stress[0]).fold(f64::MIN, f64::max);
