@@ -302,29 +302,31 @@ fn k2000_run(dir: &Path, sets: &[&str]) -> std::path::PathBuf {
 }
 
 /// Issue 4: the average velocity (psi = 0.3) keeps the rebar together in a coarse beam: the
-/// largest gap between neighbouring bar particles stays under 1.5 dx. The same run without it is
-/// reported beside it. And the artificial stress of the workflow scene (docs/model.md 9.13)
-/// keeps the bottom bars' particles from pairing up in tension: without it their spacings
-/// alternate (0.85 / 1.20 dx at 25 mm, 0.6 / 1.5 dx at 16.7 mm; docs/validation.md).
+/// largest gap between neighbouring bar particles stays under 1.5 dx. Both runs of that
+/// comparison have the artificial stress off, which would otherwise hide it. And the artificial
+/// stress of the workflow scene (docs/model.md 9.13) keeps the bottom bars' particles from
+/// pairing up in tension: without it their spacings alternate (0.85 / 1.20 dx at 25 mm,
+/// 0.6 / 1.5 dx at 16.7 mm; docs/validation.md).
 #[test]
 fn average_velocity_and_artificial_stress_keep_the_bars_whole() {
     let dx = 0.025;
-    let spacings = |flag: &str| {
+    let spacings = |flags: &[&str]| {
         let dir = tempfile::tempdir().unwrap();
-        let run = k2000_run(
-            dir.path(),
-            &["numerics.dx=0.025", "numerics.end_time=0.02", flag],
-        );
-        bar_spacings(&run, dx)
+        let mut sets = vec!["numerics.dx=0.025", "numerics.end_time=0.02"];
+        sets.extend_from_slice(flags);
+        bar_spacings(&k2000_run(dir.path(), &sets), dx)
     };
-    let scene = spacings("model.average_velocity=true");
-    let no_average = spacings("model.average_velocity=false");
-    let no_artificial = spacings("model.artificial_stress=false");
-    let gaps = [&scene, &no_average].map(|s| largest_bar_gap(s));
+    let scene = spacings(&[]);
+    let no_artificial = spacings(&["model.artificial_stress=false"]);
+    let neither = spacings(&[
+        "model.artificial_stress=false",
+        "model.average_velocity=false",
+    ]);
+    let gaps = [&no_artificial, &neither].map(|s| largest_bar_gap(s));
     let pairing = [&scene, &no_artificial].map(|s| bar_pairing(s));
     println!(
-        "largest main-bar gap at 20 ms: {:.3} dx with psi = 0.3, {:.3} dx without; \
-         pairing {:.3} dx with the artificial stress, {:.3} dx without",
+        "artificial stress off, largest main-bar gap at 20 ms: {:.3} dx with psi = 0.3, {:.3} dx \
+         without; pairing {:.3} dx with the artificial stress, {:.3} dx without",
         gaps[0], gaps[1], pairing[0], pairing[1]
     );
     assert!(
