@@ -176,10 +176,11 @@ def pairs(run, dx, eta=1.3, eps=0.0, depth=0.25):
             left = np.where((x0[:, 0] < xc) & (x0[:, 0] > xc - 2.5 * h) & live)[0]
             right = np.where((x0[:, 0] > xc) & (x0[:, 0] < xc + 2.5 * h) & live)[0]
             rab = p[left][:, None, :] - p[right][None, :, :]
-            g = grad_factor(np.linalg.norm(rab, axis=2))[:, :, None] * rab
+            r = np.linalg.norm(rab, axis=2)
+            g = grad_factor(r)[:, :, None] * rab
             pair = a[left][:, None] + a[right][None, :]
             if eps > 0:
-                fn = (kernel(np.linalg.norm(rab, axis=2), h) / kernel(dx, h)) ** 4
+                fn = (kernel(r, h) / kernel(dx, h)) ** 4
                 pair = pair + (art[left][:, None] + art[right][None, :]) * fn[:, :, None, None]
             f = np.einsum("ijab,ijb->ija", pair, g)
             fx = (mass[left][:, None] * mass[right][None, :]) * f[:, :, 0]
