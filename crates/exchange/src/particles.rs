@@ -74,6 +74,11 @@ pub struct MaterialInstance {
     /// `1 - scale` of the cell, bonded to `spec`; `None` for a plain instance.
     #[serde(default)]
     pub matrix: Option<String>,
+    /// Unit vector along which a bar instance runs (prep sets it for every main bar and link
+    /// leg): with a matrix and `model.axial_bars` on, the steel part of the cell carries stress
+    /// along it only (docs/model.md 9.14). `None` for everything that is not a bar.
+    #[serde(default)]
+    pub bar_axis: Option<[f64; 3]>,
 }
 
 impl MaterialInstance {
@@ -169,6 +174,15 @@ impl ParticleSet {
                     inst.label()
                 ));
             }
+            if let Some(a) = inst.bar_axis {
+                let norm = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+                if !((norm - 1.0).abs() < 1e-9) {
+                    return Err(format!(
+                        "material instance {i} (`{}`): bar axis {a:?} is not a unit vector",
+                        inst.label()
+                    ));
+                }
+            }
             if inst.matrix.is_some() && !(inst.scale > 0.0 && inst.scale < 1.0) {
                 return Err(format!(
                     "material instance {i} (`{}`): scale {} of a composite must be in (0, 1)",
@@ -215,6 +229,7 @@ mod tests {
                 spec,
                 scale: 1.0 / 3.0,
                 matrix: Some("c".into()),
+                bar_axis: Some([0.0, 0.6, 0.8]),
             }],
             position: vec![[0.1, 0.2, 0.3]],
             velocity: vec![[0.0; 3]],
@@ -238,6 +253,7 @@ mod tests {
             spec: scene.materials["c"].clone(),
             scale: 0.25,
             matrix: Some("c".into()),
+            bar_axis: Some([1.0, 0.0, 0.0]),
         };
         // Cell density of a composite: own part plus (1 - scale) of the matrix.
         assert_eq!(inst.cell_density(Some(&scene.materials["c"])), 2350.0);
@@ -259,6 +275,12 @@ mod tests {
         })
         .check();
         assert!(e.unwrap_err().contains("matrix `mortar`"));
+        let e = set(MaterialInstance {
+            bar_axis: Some([1.0, 1.0, 0.0]),
+            ..inst.clone()
+        })
+        .check();
+        assert!(e.unwrap_err().contains("not a unit vector"));
         let e = set(MaterialInstance { scale: 1.5, ..inst }).check();
         assert!(e.unwrap_err().contains("must be in (0, 1)"));
     }

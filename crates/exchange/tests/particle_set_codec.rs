@@ -21,6 +21,7 @@ fn particle_set_with_scene_round_trips_exactly() {
             // Steel (i = 1) as a composite cell: fraction below 1, concrete as matrix.
             scale: if i == 1 { 0.0226 } else { 1.0 + i as f64 / 3.0 },
             matrix: (i == 1).then(|| "concrete".to_string()),
+            bar_axis: (i == 1).then_some([0.0, 0.0, 1.0]),
         })
         .collect();
     let n = 7;

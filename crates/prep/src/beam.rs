@@ -75,7 +75,13 @@ pub fn build(b: &Beam, scene: &Scene, draft: &mut Draft, label: &str) -> Result<
         }
         let spec = &scene.materials[&bar.material];
         let f = rebar::scale(bar.diameter, sec.len(), dx);
-        let inst = draft.own_instance(&bar.material, spec, f, rebar::matrix(f, &b.material));
+        let inst = draft.own_instance(
+            &bar.material,
+            spec,
+            f,
+            rebar::matrix(f, &b.material),
+            Some(rebar::axis(0)),
+        );
         for ix in 0..nx {
             for &(iy, iz) in &sec {
                 mat[idx(ix, iy, iz)] = inst;
@@ -141,7 +147,13 @@ pub fn build(b: &Beam, scene: &Scene, draft: &mut Draft, label: &str) -> Result<
             // Bottom and top run along y; left and right along z. Horizontal legs claim corners.
             for (sec, along) in [(&bottom, 1usize), (&top, 1), (&left, 2), (&right, 2)] {
                 let f = rebar::scale(s.diameter, sec.len(), dx);
-                let inst = draft.own_instance(&s.material, spec, f, rebar::matrix(f, &b.material));
+                let inst = draft.own_instance(
+                    &s.material,
+                    spec,
+                    f,
+                    rebar::matrix(f, &b.material),
+                    Some(rebar::axis(along)),
+                );
                 for &(ix, n) in sec.iter() {
                     let run = if along == 1 { y_lo..=y_hi } else { z_lo..=z_hi };
                     for a in run {

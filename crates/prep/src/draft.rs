@@ -43,23 +43,25 @@ impl Draft {
         {
             return i as u16;
         }
-        self.own_instance(name, spec, scale, None)
+        self.own_instance(name, spec, scale, None, None)
     }
     /// A new instance of its own (one per bar and per link leg, so their particles can be told
     /// apart by material index), with the scene material `matrix` filling the rest of the cell
-    /// of a composite (see [`MaterialInstance`]).
+    /// of a composite and `bar_axis` the unit vector a bar runs along (see [`MaterialInstance`]).
     pub fn own_instance(
         &mut self,
         name: &str,
         spec: &MaterialSpec,
         scale: f64,
         matrix: Option<&str>,
+        bar_axis: Option<[f64; 3]>,
     ) -> u16 {
         self.materials.push(MaterialInstance {
             name: name.to_string(),
             spec: spec.clone(),
             scale,
             matrix: matrix.map(str::to_string),
+            bar_axis,
         });
         (self.materials.len() - 1) as u16
     }

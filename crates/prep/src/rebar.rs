@@ -68,6 +68,14 @@ pub fn matrix(scale: f64, beam_material: &str) -> Option<&str> {
     (scale < 1.0).then_some(beam_material)
 }
 
+/// Unit vector of lattice axis `along` (0 = x, 1 = y, 2 = z): the direction of a main bar
+/// (x) or a link leg (y or z), stored with its instance as `bar_axis`.
+pub fn axis(along: usize) -> [f64; 3] {
+    let mut a = [0.0; 3];
+    a[along] = 1.0;
+    a
+}
+
 /// Discretised against real, for one bar or link.
 #[derive(Debug, Clone)]
 pub struct RebarReport {

@@ -171,6 +171,7 @@ impl Point {
             spec: spec.clone(),
             scale,
             matrix: None,
+            bar_axis: None,
         };
         Self::new(
             materials::build(&instance, None, model),
@@ -407,6 +408,7 @@ pub fn load(path: &Path) -> Result<Config> {
         spec: raw.material,
         scale: raw.scale,
         matrix: None,
+        bar_axis: None,
     };
     Ok(Config {
         instance,

@@ -7,7 +7,9 @@
 //! skips the candidates of the Verlet lists that lie outside the pair support `h_a + h_b` and
 //! keeps the pairs inside it, with their kernel-gradient factors, in [`Pairs`]; pass 2 runs at the
 //! same positions and smoothing lengths and reads them back instead of filtering and evaluating
-//! the kernel again (docs/performance.md). With `numerics.kernel_correction` pass 1 also sums the
+//! the kernel again (docs/performance.md). `volume` picks the volume form of the stress term with
+//! its conjugate velocity gradient and continuity equation (`numerics.stress_form`, docs/model.md
+//! 20) over METHOD.md's density form. With `numerics.kernel_correction` pass 1 also sums the
 //! moment matrix and corrects the velocity gradient, and pass 2 takes the stresses through the
 //! same correction (`equations::kernel_correction`). The switches are const generics, so a term
 //! that is off costs nothing in the loop.
@@ -33,11 +35,14 @@ pub struct Ext<'a> {
     pub vol: &'a [f64],
     /// Sound speed.
     pub c: &'a [f64],
-    /// `sigma / rho^2`.
-    pub sr2: &'a [Sym6],
+    /// The stress factor of pass 2: `sigma / rho^2` in the density form, `sigma / rho` in the
+    /// volume form (`numerics.stress_form`).
+    pub sfac: &'a [Sym6],
+    /// `1 / rho` (pass 2 of the volume form; empty otherwise).
+    pub irho: &'a [f64],
     /// Artificial-stress tensors `R` (empty when off).
     pub rs: &'a [Sym6],
-    /// `sigma B / rho^2` of the corrected gradient (pass 2; empty when the correction is off).
+    /// `sfac B` of the corrected gradient (pass 2; empty when the correction is off).
     pub pr2: &'a [[f64; 9]],
 }
 
@@ -118,18 +123,29 @@ pub fn rates(
     out: Rates,
     xsph: Option<(f64, &[Tag])>,
     correct: bool,
+    volume: bool,
     pairs: &mut Pairs,
 ) {
     pairs.prepare(out.count.len(), nb.stride());
-    match (xsph, correct) {
-        (Some((psi, tags)), false) => rates_impl::<true, false>(nb, e, out, psi, tags, pairs),
-        (None, false) => rates_impl::<false, false>(nb, e, out, 0.0, &[], pairs),
-        (Some((psi, tags)), true) => rates_impl::<true, true>(nb, e, out, psi, tags, pairs),
-        (None, true) => rates_impl::<false, true>(nb, e, out, 0.0, &[], pairs),
+    let (psi, tags) = xsph.unwrap_or((0.0, &[]));
+    macro_rules! go {
+        ($x:literal, $c:literal, $v:literal) => {
+            rates_impl::<$x, $c, $v>(nb, e, out, psi, tags, pairs)
+        };
+    }
+    match (xsph.is_some(), correct, volume) {
+        (true, false, true) => go!(true, false, true),
+        (false, false, true) => go!(false, false, true),
+        (true, true, true) => go!(true, true, true),
+        (false, true, true) => go!(false, true, true),
+        (true, false, false) => go!(true, false, false),
+        (false, false, false) => go!(false, false, false),
+        (true, true, false) => go!(true, true, false),
+        (false, true, false) => go!(false, true, false),
     }
 }
 
-fn rates_impl<const XSPH: bool, const CORR: bool>(
+fn rates_impl<const XSPH: bool, const CORR: bool, const VOL: bool>(
     nb: &Neighbours,
     e: &Ext,
     out: Rates,
@@ -165,15 +181,16 @@ fn rates_impl<const XSPH: bool, const CORR: bool>(
                 pf[k as usize] = f;
                 k += 1;
                 let v = sub(&vi, &e.vel[j]);
-                let mj = e.mass[j];
                 let vol = e.vol[j];
-                d += continuity::density_rate(mj, &v, &grad);
-                // Weight m_b, divided by rho_a below: the work conjugate of the momentum
-                // equation (docs/model.md section 12), not METHOD.md's m_b/rho_b.
-                velocity_gradient::accumulate(&mut lg, mj, &v, &grad);
+                // The work conjugates of the momentum equation's stress term: weight V_b in the
+                // volume form; m_b, divided by rho_a below, in the density form (docs/model.md
+                // sections 12 and 20).
+                let weight = if VOL { vol } else { e.mass[j] };
+                d += continuity::density_rate(weight, &v, &grad);
+                velocity_gradient::accumulate(&mut lg, weight, &v, &grad);
                 if CORR {
                     // The moment matrix is the same sum with x_ab for v_ab.
-                    velocity_gradient::accumulate(&mut mm, mj, &x, &grad);
+                    velocity_gradient::accumulate(&mut mm, weight, &x, &grad);
                 }
                 if smooth {
                     let t = average_velocity::term(vol, &v, w);
@@ -182,12 +199,18 @@ fn rates_impl<const XSPH: bool, const CORR: bool>(
                     }
                 }
             }
-            *drho = d;
             *count = k;
-            let inv_rho = 1.0 / e.rho[i];
-            *l = lg.map(|x| x * inv_rho);
+            if VOL {
+                *drho = e.rho[i] * d;
+                *l = lg;
+            } else {
+                let inv_rho = 1.0 / e.rho[i];
+                *drho = d;
+                *l = lg.map(|x| x * inv_rho);
+                mm = mm.map(|x| x * inv_rho);
+            }
             if CORR {
-                *b = kernel_correction::correction(&mm.map(|x| x * inv_rho));
+                *b = kernel_correction::correction(&mm);
                 *l = kernel_correction::mul(l, b);
             }
             *xs = if smooth {
@@ -220,16 +243,27 @@ pub fn accelerations(
     visc: &mut [[f64; 2]],
 ) {
     let corr = !e.pr2.is_empty();
-    match (m.artificial_stress, corr) {
-        (Some((w_dx, n)), false) => acc_impl::<true, false>(pairs, count, e, m, w_dx, n, acc, visc),
-        (None, false) => acc_impl::<false, false>(pairs, count, e, m, 1.0, 0.0, acc, visc),
-        (Some((w_dx, n)), true) => acc_impl::<true, true>(pairs, count, e, m, w_dx, n, acc, visc),
-        (None, true) => acc_impl::<false, true>(pairs, count, e, m, 1.0, 0.0, acc, visc),
+    let volume = !e.irho.is_empty();
+    let (w_dx, n) = m.artificial_stress.unwrap_or((1.0, 0.0));
+    macro_rules! go {
+        ($a:literal, $c:literal, $v:literal) => {
+            acc_impl::<$a, $c, $v>(pairs, count, e, m, w_dx, n, acc, visc)
+        };
+    }
+    match (m.artificial_stress.is_some(), corr, volume) {
+        (true, false, true) => go!(true, false, true),
+        (false, false, true) => go!(false, false, true),
+        (true, true, true) => go!(true, true, true),
+        (false, true, true) => go!(false, true, true),
+        (true, false, false) => go!(true, false, false),
+        (false, false, false) => go!(false, false, false),
+        (true, true, false) => go!(true, true, false),
+        (false, true, false) => go!(false, true, false),
     }
 }
 
 #[allow(clippy::too_many_arguments)]
-fn acc_impl<const AS: bool, const CORR: bool>(
+fn acc_impl<const AS: bool, const CORR: bool, const VOL: bool>(
     pairs: &Pairs,
     count: &[u32],
     e: &Ext,
@@ -245,7 +279,7 @@ fn acc_impl<const AS: bool, const CORR: bool>(
         .with_min_len(MIN_LEN)
         .for_each(|(i, (a_out, p_out))| {
             let (pi, vi, hi, si, ci, rhoi) =
-                (e.pos[i], e.vel[i], e.h[i], e.sr2[i], e.c[i], e.rho[i]);
+                (e.pos[i], e.vel[i], e.h[i], e.sfac[i], e.c[i], e.rho[i]);
             let mut a = [0.0; 3];
             let mut a_r = [0.0; 3];
             let mut power = 0.0;
@@ -286,17 +320,33 @@ fn acc_impl<const AS: bool, const CORR: bool>(
                 let da = if CORR {
                     // The stresses through the corrected gradient; viscosity and artificial
                     // stress keep the plain one (the viscous term stays dissipative pair by pair).
-                    let mut da =
-                        kernel_correction::acceleration(mj, &e.pr2[i], &e.pr2[j], p, &grad);
+                    let mut da = if VOL {
+                        let (pa, pb) = (&e.pr2[i], &e.pr2[j]);
+                        let (ca, cb) = (e.irho[j], e.irho[i]);
+                        let pab = std::array::from_fn(|k| ca * pa[k] + cb * pb[k]);
+                        kernel_correction::acceleration(mj, &pab, &[0.0; 9], p, &grad)
+                    } else {
+                        kernel_correction::acceleration(mj, &e.pr2[i], &e.pr2[j], p, &grad)
+                    };
                     for k in 0..3 {
                         da[k] += dr[k];
                     }
                     da
                 } else {
-                    let sj = &e.sr2[j];
+                    let sj = &e.sfac[j];
                     let mut s = [0.0; 6];
+                    // Volume form: (sigma_a / rho_a) / rho_b + (sigma_b / rho_b) / rho_a.
+                    let (wa, wb) = if VOL {
+                        (e.irho[j], e.irho[i])
+                    } else {
+                        (1.0, 1.0)
+                    };
                     for k in 0..6 {
-                        s[k] = si[k] + sj[k];
+                        s[k] = if VOL {
+                            wa * si[k] + wb * sj[k]
+                        } else {
+                            si[k] + sj[k]
+                        };
                         if AS {
                             s[k] += r[k];
                         }
@@ -314,4 +364,118 @@ fn acc_impl<const AS: bool, const CORR: bool>(
             let p_r = if AS { e.mass[i] * dot(&vi, &a_r) } else { 0.0 };
             *p_out = [0.5 * e.mass[i] * power, p_r];
         });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A 9^3 lattice (dx = 1, h = 1.3) whose half x < 4.5 has density `rho_left` and the rest
+    /// 2350, under the uniform stress `sigma` and the linear velocity `v = G x`: the velocity
+    /// gradient and acceleration of the particle at lattice point (ix, 4, 4), in either form.
+    fn interface(rho_left: f64, volume: bool, ix: usize) -> ([f64; 9], [f64; 3]) {
+        let n = 9;
+        let sigma: Sym6 = [3e6, -1e6, 0.5e6, 2e6, 0.0, -1e6];
+        let g = [1e-3, 2e-3, 0.0, -1e-3, 0.0, 0.0, 0.0, 0.0, 5e-4];
+        let (mut pos, mut vel, mut rho) = (Vec::new(), Vec::new(), Vec::new());
+        for k in 0..n {
+            for j in 0..n {
+                for i in 0..n {
+                    let x = [i as f64, j as f64, k as f64];
+                    pos.push(x);
+                    vel.push([0, 1, 2].map(|r| (0..3).map(|c| g[3 * r + c] * x[c]).sum()));
+                    rho.push(if x[0] < 4.5 { rho_left } else { 2350.0 });
+                }
+            }
+        }
+        let m = pos.len();
+        let h = vec![1.3; m];
+        let mass = rho.clone(); // V = 1
+        let vol: Vec<f64> = mass.iter().zip(&rho).map(|(m, r)| m / r).collect();
+        let c = vec![1.0; m];
+        let mut nb = Neighbours::default();
+        nb.build(&pos, &h, m, 0.0);
+        let sfac: Vec<Sym6> = rho
+            .iter()
+            .map(|r| {
+                if volume {
+                    sigma.map(|s| s / r)
+                } else {
+                    momentum::stress_over_rho2(&sigma, *r)
+                }
+            })
+            .collect();
+        let irho: Vec<f64> = if volume {
+            rho.iter().map(|r| 1.0 / r).collect()
+        } else {
+            Vec::new()
+        };
+        let e = Ext {
+            pos: &pos,
+            vel: &vel,
+            rho: &rho,
+            h: &h,
+            mass: &mass,
+            vol: &vol,
+            c: &c,
+            sfac: &sfac,
+            irho: &irho,
+            rs: &[],
+            pr2: &[],
+        };
+        let (mut drho, mut lgrad, mut xsph) = (vec![0.0; m], vec![[0.0; 9]; m], vec![[0.0; 3]; m]);
+        let (mut count, mut corr) = (vec![0u32; m], vec![[0.0; 9]; m]);
+        let mut pairs = Pairs::default();
+        let out = Rates {
+            drho: &mut drho,
+            lgrad: &mut lgrad,
+            xsph: &mut xsph,
+            count: &mut count,
+            corr: &mut corr,
+        };
+        rates(&nb, &e, out, None, false, volume, &mut pairs);
+        let (mut acc, mut visc) = (vec![[0.0; 3]; m], vec![[0.0; 2]; m]);
+        let fm = ForceModel {
+            alpha: 0.0,
+            beta: 0.0,
+            artificial_stress: None,
+        };
+        accelerations(&pairs, &count, &e, fm, &mut acc, &mut visc);
+        let a = (4 * n + 4) * n + ix;
+        (lgrad[a], acc[a])
+    }
+
+    /// docs/model.md 20. Across a density contrast (a bar cell of 3 times the concrete's
+    /// density beside concrete) the volume form sees the same velocity gradient and the same
+    /// (zero) net force of a uniform stress as a lattice of one density; the density form sees
+    /// neither. Particles at x = 4 (dense side) and 5 (light side), 4 dx inside the lattice.
+    #[test]
+    fn the_volume_form_does_not_see_a_density_contrast() {
+        for ix in [4, 5] {
+            let (l_uniform, a_uniform) = interface(2350.0, true, ix);
+            let (l_vol, a_vol) = interface(3.0 * 2350.0, true, ix);
+            let (l_den, a_den) = interface(3.0 * 2350.0, false, ix);
+            let (l_den_uniform, _) = interface(2350.0, false, ix);
+            let scale_l = l_uniform.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+            let scale_a = 3e6 / 2350.0; // sigma / (rho dx)
+            for k in 0..9 {
+                assert!((l_vol[k] - l_uniform[k]).abs() < 1e-12 * scale_l, "L[{k}] at {ix}");
+                // The two forms agree where the density is uniform.
+                assert!((l_den_uniform[k] - l_uniform[k]).abs() < 1e-12 * scale_l);
+            }
+            let l_err = (0..9).fold(0.0f64, |a, k| a.max((l_den[k] - l_uniform[k]).abs()));
+            assert!(l_err > 0.1 * scale_l, "density form L error {l_err} at {ix}");
+            for k in 0..3 {
+                assert!(a_uniform[k].abs() < 1e-9 * scale_a, "{a_uniform:?}");
+                assert!(a_vol[k].abs() < 1e-9 * scale_a, "volume form {a_vol:?} at {ix}");
+            }
+            let a_den_max = a_den.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+            println!(
+                "x = {ix}: density form |L - L_uniform| {:.3} of |L|, |a| {:.3} sigma/(rho dx)",
+                l_err / scale_l,
+                a_den_max / scale_a
+            );
+            assert!(a_den_max > 0.05 * scale_a, "density form {a_den:?} at {ix}");
+        }
+    }
 }

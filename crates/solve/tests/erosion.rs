@@ -102,6 +102,9 @@ erosion = false
 dx = 0.01
 cfl = 0.05
 gravity = [0.0, 0.0, 0.0]
+# The rule guards the density form's continuity equation, which is additive and can take a
+# density through zero; the volume form's is multiplicative (docs/model.md 20).
+stress_form = "density"
 [materials.soft]
 model = "elastic"
 density = 2000.0

@@ -1,7 +1,9 @@
 //! Composite rebar cells (materials/composite.rs): steel of volume fraction f bonded to concrete
-//! (1 - f), iso-strain. Below yield and cracking the stress is the rule of mixtures exactly;
-//! beyond, it is the sum of the two parts driven alone, and stress work is stored plus
-//! dissipated energy.
+//! (1 - f). In the iso-strain reading (`model.axial_bars = false`) below yield and cracking the
+//! stress is the rule of mixtures exactly; beyond, it is the sum of the two parts driven alone,
+//! and stress work is stored plus dissipated energy. In the default axial reading the steel part
+//! carries stress along its bar only (materials/axial_bar.rs): the last tests show what that
+//! changes where the cell is stretched across the bar, as cracked concrete stretches it.
 
 mod materials_common;
 use materials_common::*;
@@ -21,6 +23,7 @@ fn instance(scale: f64) -> MaterialInstance {
         spec: MaterialSpec::VonMises(steel()),
         scale,
         matrix: Some("concrete".into()),
+        bar_axis: Some([1.0, 0.0, 0.0]),
     }
 }
 
@@ -35,6 +38,7 @@ fn parts(model: &Model) -> [Box<dyn Material>; 2] {
         spec,
         scale,
         matrix: None,
+        bar_axis: None,
     };
     [
         materials::build(&plain(MaterialSpec::VonMises(steel()), F), None, model),
@@ -51,9 +55,17 @@ fn step(deps: Sym6, strain: Sym6) -> StrainStep {
     }
 }
 
+/// The iso-strain reading: the steel part is 3-D von Mises under the cell's whole strain.
+fn iso_strain() -> Model {
+    Model {
+        axial_bars: false,
+        ..Model::default()
+    }
+}
+
 #[test]
 fn uniaxial_strain_below_yield_and_cracking_is_the_rule_of_mixtures() {
-    let model = Model::default();
+    let model = iso_strain();
     let m = composite(&model);
     let [steel_part, concrete_part] = parts(&model);
     // Density, P-wave modulus and history length are the mixtures / the sum.
@@ -131,7 +143,7 @@ fn beyond_yield_and_cracking_the_stress_is_the_sum_of_the_parts_and_energy_balan
     // with the default reading: it releases the lateral (Poisson) stresses too.
     let model = Model {
         tension_damage: rcsph_exchange::scene::TensionDamage::Scalar,
-        ..Model::default()
+        ..iso_strain()
     };
     let m = composite(&model);
     let alone = parts(&model);
@@ -189,6 +201,77 @@ fn beyond_yield_and_cracking_the_stress_is_the_sum_of_the_parts_and_energy_balan
         (work - stored - dissipated).abs() < 2e-3 * work,
         "work {work} stored {stored} dissipated {dissipated}"
     );
+}
+
+/// The axial reading below yield: along the bar the mixture's stiffness `f E + (1 - f) M_c`,
+/// across it the concrete's alone (the steel part holds `s d (x) d`, nothing laterally).
+#[test]
+fn axial_bar_cell_stiffens_along_the_bar_only() {
+    let m = composite(&Model::default());
+    let (lc, mc) = lame(K2000_E, 0.17);
+    let want_m = F * 202e9 + (1.0 - F) * (lc + 2.0 * mc);
+    assert!((m.p_wave_modulus() - want_m).abs() < 1e-12 * want_m);
+    assert_eq!(m.history_len(), 6 + 5 + 6 + 13);
+    for (axis, k_along, k_across) in [(0, 0, 1), (1, 1, 0)] {
+        let mut h = vec![f64::NAN; m.history_len()];
+        m.init_history(&mut h);
+        let (mut stress, mut strain) = ([0.0; 6], [0.0; 6]);
+        let mut de = [0.0; 6];
+        de[axis] = -1e-5;
+        for _ in 0..10 {
+            strain[axis] += de[axis];
+            assert_eq!(m.update(&mut stress, &mut h, &step(de, strain)), 0.0);
+        }
+        let eps = -1e-4;
+        // The bar runs along x: strain along x meets the steel, strain along y does not.
+        let steel = if axis == 0 { F * 202e9 * eps } else { 0.0 };
+        let along = steel + (1.0 - F) * (lc + 2.0 * mc) * eps;
+        let across = (1.0 - F) * lc * eps;
+        assert!((stress[k_along] - along).abs() < 1e-12 * along.abs());
+        assert!((stress[k_across] - across).abs() < 1e-12 * along.abs());
+    }
+}
+
+/// The consequence of the axial reading (docs/model.md 9.14). Stretch a bar cell along the bar
+/// and across it at once (equal biaxial strain 3e-3, what a cracked bar cell at mid-span sees):
+/// the iso-strain steel part sits near the hydrostatic axis of its von Mises surface and carries
+/// about three times its yield force along the bar; the axial steel part carries exactly the
+/// bilinear uniaxial stress `f (fy + E H / (E + H) (eps - fy / E))` and nothing across. Both
+/// balance their energy.
+#[test]
+fn stretched_across_the_bar_the_axial_steel_keeps_its_yield_force_and_iso_strain_does_not() {
+    let (e, fy, h_mod) = (202e9, 366e6, 202e9 / 100.0);
+    let mut steel_xx = Vec::new();
+    for model in [Model::default(), iso_strain()] {
+        let m = materials::build(&instance(F), Some(&dppc(k2000())), &model);
+        let mut h = vec![f64::NAN; m.history_len()];
+        m.init_history(&mut h);
+        let (mut stress, mut strain) = ([0.0; 6], [0.0; 6]);
+        let (mut work, mut dissipated) = (0.0, 0.0);
+        let n = 3000;
+        let de = [3e-3 / n as f64, 3e-3 / n as f64, 0.0, 0.0, 0.0, 0.0];
+        for _ in 0..n {
+            strain[0] += de[0];
+            strain[1] += de[1];
+            let s0 = stress;
+            dissipated += m.update(&mut stress, &mut h, &step(de, strain));
+            let mid: Sym6 = std::array::from_fn(|k| 0.5 * (s0[k] + stress[k]));
+            work += ddot(&mid, &de);
+        }
+        let stored = m.stored_energy(&stress, &h);
+        assert!(
+            (work - stored - dissipated).abs() < 2e-3 * work,
+            "work {work} stored {stored} dissipated {dissipated}"
+        );
+        // The steel part's own stress is the first 6 numbers of the composite's history.
+        steel_xx.push((h[0], h[1]));
+    }
+    let bilinear = F * (fy + e * h_mod / (e + h_mod) * (3e-3 - fy / e));
+    let (axial, iso) = (steel_xx[0], steel_xx[1]);
+    assert!((axial.0 / bilinear - 1.0).abs() < 1e-12, "{axial:?} {bilinear}");
+    assert_eq!(axial.1, 0.0);
+    // Measured: 3.1 times (1133 MPa of steel at fy = 366 MPa).
+    assert!(iso.0 > 2.5 * bilinear, "iso-strain steel part {iso:?}, bilinear {bilinear}");
 }
 
 /// check_instance: a composite needs 0 < scale < 1 and a valid matrix spec.

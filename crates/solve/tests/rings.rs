@@ -37,6 +37,17 @@ fn scene_text(dx: f64, s: Setup) -> String {
     } else {
         ""
     };
+    // The 3-layer slab between its mirror planes grows out of plane until particles leave it,
+    // and then the planes stop conserving the in-plane momentum (the ignored
+    // `rings_to_8e_4_s_without_plane_strain`). In the volume form (docs/model.md 20) that
+    // happens before 6.2e-4 s (in-plane momentum error 2.1e-3 there); the contact runs without
+    // plane strain keep the density form that their numbers were taken with, and the plane
+    // strain runs, where nothing leaves the slab, take the default volume form.
+    let form = if contact && plane_strain.is_empty() {
+        "stress_form = \"density\""
+    } else {
+        ""
+    };
     format!(
         r#"
 [model]
@@ -46,6 +57,7 @@ artificial_stress = {artificial}
 {plane_strain}
 [numerics]
 kernel_correction = {corrected}
+{form}
 dx = {dx}
 end_time = 1.0
 gravity = [0.0, 0.0, 0.0]

@@ -157,6 +157,10 @@ pub struct Model {
     pub artificial_stress: bool,
     pub artificial_stress_epsilon: f64,
     pub artificial_stress_n: f64,
+    /// The steel part of a composite rebar cell (steel fraction below 1) carries stress along
+    /// its bar only, as a bar does (1-D von Mises); off, it takes the cell's full strain tensor
+    /// (iso-strain 3-D von Mises, the reading before; docs/model.md 9.14).
+    pub axial_bars: bool,
     /// How the beam and the bodies act on each other.
     pub body_interaction: BodyInteraction,
     /// Plane strain across this axis: no particle moves along it. For a slab between two
@@ -181,6 +185,7 @@ impl Default for Model {
             artificial_stress: false,
             artificial_stress_epsilon: 0.3,
             artificial_stress_n: 4.0,
+            axial_bars: true,
             body_interaction: BodyInteraction::Kernel,
             plane_strain: None,
         }
@@ -240,6 +245,27 @@ pub struct Numerics {
     /// docs/model.md section 15).
     #[serde(default)]
     pub kernel_correction: bool,
+    /// How a pair carries the two particles' stresses, with the velocity gradient and continuity
+    /// equation that are its work conjugates (docs/model.md 20).
+    #[serde(default)]
+    pub stress_form: StressForm,
+}
+
+/// The SPH form of the stress term of a pair.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum StressForm {
+    /// `m_b (sigma_a + sigma_b) / (rho_a rho_b)`, velocity gradient `sum_b V_b v_ba (x) grad`
+    /// (METHOD.md's), continuity `rho_a sum_b V_b v_ab . grad`: a uniform stress exerts no force
+    /// across a density contrast, so a dense rebar cell passes its whole force to the lighter
+    /// concrete around it.
+    #[default]
+    Volume,
+    /// METHOD.md 2's `m_b (sigma_a / rho_a^2 + sigma_b / rho_b^2)`, velocity gradient
+    /// `(1 / rho_a) sum_b m_b v_ba (x) grad`, continuity `sum_b m_b v_ab . grad`: a pair of a
+    /// bar cell (density rho_a) and cracked concrete (rho_b) carries the cell's stress times
+    /// `rho_b / rho_a`.
+    Density,
 }
 
 // ---------------------------------------------------------------- [output]

@@ -5,27 +5,14 @@
 //! principal stresses `sigma_i > 0` and 0 otherwise; the pair term is `(R_a + R_b) f^n` with
 //! `f = W(r_ab) / W(dx)`.
 
-use nalgebra::Matrix3;
-use rcsph_exchange::tensor::{principal_frame, Sym6};
+use rcsph_exchange::tensor::{tensile_part, Sym6};
 
-/// `R_a` from the stress and density of one particle.
+/// `R_a` from the stress and density of one particle: `-epsilon / rho^2` times the tensile
+/// part of `sigma`, in closed form (`tensor::tensile_part`; nalgebra's iterative eigen-solver
+/// here took a quarter of a beam run, docs/performance.md).
 pub fn particle_term(sigma: &Sym6, rho: f64, epsilon: f64) -> Sym6 {
-    if sigma.iter().all(|&s| s == 0.0) {
-        return [0.0; 6];
-    }
-    let (vals, q) = principal_frame(sigma);
-    if vals[2] <= 0.0 {
-        return [0.0; 6];
-    }
-    let r = vals.map(|s| {
-        if s > 0.0 {
-            -epsilon * s / (rho * rho)
-        } else {
-            0.0
-        }
-    });
-    let m = q * Matrix3::from_diagonal(&nalgebra::Vector3::new(r[0], r[1], r[2])) * q.transpose();
-    rcsph_exchange::tensor::from_matrix(&m)
+    let k = -epsilon / (rho * rho);
+    tensile_part(sigma).map(|v| k * v)
 }
 
 /// `f^n` with `f = W(r)/W(dx)`.

@@ -7,8 +7,10 @@
 //! a model that needs none (elastic) stores none.
 //!
 //! A rebar cell that is partly steel and partly concrete is one [`composite::Composite`] of two
-//! built models (see [`build`]).
+//! built models (see [`build`]); its steel is an [`axial_bar::AxialBar`] under
+//! `model.axial_bars`.
 
+pub mod axial_bar;
 pub mod composite;
 pub mod dppc;
 pub mod elastic;
@@ -250,7 +252,8 @@ pub fn check_instance(
 /// Builds the model for one material instance under the scene's `[model]` switches: the spec
 /// scaled by `instance.scale`, or, where the instance has a matrix (`matrix` is the spec of the
 /// scene material that `instance.matrix` names), a [`composite::Composite`] of the spec scaled
-/// by `scale` and the matrix scaled by `1 - scale`.
+/// by `scale` and the matrix scaled by `1 - scale`. With `model.axial_bars` on, the composite's
+/// steel part of a von Mises bar with a `bar_axis` is an [`axial_bar::AxialBar`] along it.
 ///
 /// `scale` multiplies every quantity with the units of stress (E, strengths, hardening moduli),
 /// the density and the fracture energy, and leaves nu alone. Every stress-strain curve is then
@@ -263,13 +266,34 @@ pub fn build(
     matrix: Option<&rcsph_exchange::scene::MaterialSpec>,
     switches: &Model,
 ) -> Box<dyn Material> {
+    use rcsph_exchange::scene::MaterialSpec;
     let s = instance.scale;
     match matrix {
         None => build_spec(&instance.spec, s, switches),
-        Some(m) => Box::new(composite::Composite::new(
-            build_spec(&instance.spec, s, switches),
-            build_spec(m, 1.0 - s, switches),
-        )),
+        Some(m) => {
+            let bar = match (&instance.spec, instance.bar_axis) {
+                (MaterialSpec::VonMises(v), Some(axis)) if switches.axial_bars => Box::new(
+                    axial_bar::AxialBar::new(&von_mises_params(v, s), axis),
+                )
+                    as Box<dyn Material>,
+                _ => build_spec(&instance.spec, s, switches),
+            };
+            Box::new(composite::Composite::new(
+                bar,
+                build_spec(m, 1.0 - s, switches),
+            ))
+        }
+    }
+}
+
+/// The von Mises parameters of `m` scaled by `s` (hardening defaults to `E / 100`).
+fn von_mises_params(m: &rcsph_exchange::scene::VonMisesSpec, s: f64) -> von_mises::VonMisesParams {
+    von_mises::VonMisesParams {
+        density: m.density * s,
+        youngs_modulus: m.youngs_modulus * s,
+        poisson_ratio: m.poisson_ratio,
+        yield_stress: m.yield_stress * s,
+        hardening_modulus: m.hardening_modulus.unwrap_or(m.youngs_modulus / 100.0) * s,
     }
 }
 
@@ -304,15 +328,7 @@ fn build_spec(
             m.youngs_modulus * s,
             m.poisson_ratio,
         )),
-        MaterialSpec::VonMises(m) => {
-            Box::new(von_mises::VonMises::new(&von_mises::VonMisesParams {
-                density: m.density * s,
-                youngs_modulus: m.youngs_modulus * s,
-                poisson_ratio: m.poisson_ratio,
-                yield_stress: m.yield_stress * s,
-                hardening_modulus: m.hardening_modulus.unwrap_or(m.youngs_modulus / 100.0) * s,
-            }))
-        }
+        MaterialSpec::VonMises(m) => Box::new(von_mises::VonMises::new(&von_mises_params(m, s))),
         MaterialSpec::Dppc(m) => Box::new(dppc::Dppc::new(
             &dppc::DppcParams {
                 density: m.density * s,
@@ -397,6 +413,7 @@ mod tests {
             spec: MaterialSpec::Dppc(concrete()),
             scale: 1.0,
             matrix: None,
+            bar_axis: None,
         };
         let all = build(&inst, None, &Model::default());
         let off = Model {

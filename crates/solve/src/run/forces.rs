@@ -69,9 +69,10 @@ impl Solver {
         // Pass 1: rates.
         ws.drho.resize(n, 0.0);
         ws.lgrad.resize(n, [0.0; 9]);
-        ws.sr2.resize(n_ext, [0.0; 6]);
+        ws.sfac.resize(n_ext, [0.0; 6]);
         let artificial = model.artificial_stress;
         let corrected = self.scene.numerics.kernel_correction;
+        let volume = self.scene.numerics.stress_form == StressForm::Volume;
         if artificial {
             ws.rs.resize(n_ext, [0.0; 6]);
         }
@@ -84,7 +85,8 @@ impl Solver {
                 mass: &ws.mass,
                 vol: &ws.vol,
                 c: &ws.c,
-                sr2: &[],
+                sfac: &[],
+                irho: &[],
                 rs: &[],
                 pr2: &[],
             };
@@ -103,6 +105,7 @@ impl Solver {
                 out,
                 model.average_velocity.then_some((model.psi, &st.tag[..])),
                 corrected,
+                volume,
                 &mut ws.pairs,
             );
         }
@@ -130,14 +133,14 @@ impl Solver {
                     (
                         ws.work.par_iter_mut(),
                         ws.diss.par_iter_mut(),
-                        ws.sr2[..n].par_iter_mut(),
+                        ws.sfac[..n].par_iter_mut(),
                     )
                         .into_par_iter(),
                 )
                 .enumerate()
                 .with_min_len(256)
                 .for_each(
-                    |(i, ((rho, stress, strain, flags, h), (work, diss, sr2)))| {
+                    |(i, ((rho, stress, strain, flags, h), (work, diss, sfac)))| {
                         *work = 0.0;
                         *diss = 0.0;
                         if dt > 0.0 {
@@ -180,7 +183,11 @@ impl Solver {
                                 }
                             }
                         }
-                        *sr2 = momentum::stress_over_rho2(stress, *rho);
+                        *sfac = if volume {
+                            stress.map(|s| s / *rho)
+                        } else {
+                            momentum::stress_over_rho2(stress, *rho)
+                        };
                     },
                 );
             if artificial {
@@ -200,18 +207,22 @@ impl Solver {
         // The density and stress factors of the ghosts follow their sources.
         ws.rho[..n].copy_from_slice(&st.rho);
         self.mirrors.refresh_scalar(&mut ws.rho, n);
-        self.mirrors.refresh_sym(&mut ws.sr2, n);
+        self.mirrors.refresh_sym(&mut ws.sfac, n);
+        ws.irho.clear();
+        if volume {
+            ws.irho.extend(ws.rho.iter().map(|r| 1.0 / r));
+        }
         if artificial {
             self.mirrors.refresh_sym(&mut ws.rs, n);
         }
         if corrected {
             ws.pr2.resize(n_ext, [0.0; 9]);
-            let (sr2, corr) = (&ws.sr2, &ws.corr);
+            let (sfac, corr) = (&ws.sfac, &ws.corr);
             ws.pr2[..n]
                 .par_iter_mut()
                 .enumerate()
                 .with_min_len(256)
-                .for_each(|(i, p)| *p = kernel_correction::stress_factor(&sr2[i], &corr[i]));
+                .for_each(|(i, p)| *p = kernel_correction::stress_factor(&sfac[i], &corr[i]));
             self.mirrors.refresh_mat(&mut ws.pr2, n);
         }
 
@@ -226,7 +237,8 @@ impl Solver {
                 mass: &ws.mass,
                 vol: &[],
                 c: &ws.c,
-                sr2: &ws.sr2,
+                sfac: &ws.sfac,
+                irho: &ws.irho,
                 rs: &ws.rs,
                 pr2: if corrected { &ws.pr2 } else { &[] },
             };

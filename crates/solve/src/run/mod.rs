@@ -25,6 +25,7 @@ use crate::boundaries::Mirrors;
 use crate::contact::{self, Impactor, ParticleContact};
 use crate::energy::{self, Energy};
 use crate::equations::{kernel_correction, momentum, velocity_gradient};
+use rcsph_exchange::scene::StressForm;
 use crate::integrator;
 use crate::io::checkpoint::{self, Checkpoint};
 use crate::io::history::{History, Row};
@@ -147,7 +148,8 @@ struct Workspace {
     /// `m / rho` at the start of the step (pass 1).
     vol: Vec<f64>,
     c: Vec<f64>,
-    sr2: Vec<Sym6>,
+    sfac: Vec<Sym6>,
+    irho: Vec<f64>,
     rs: Vec<Sym6>,
     /// Gradient corrections `B` and `sigma B / rho^2` (only with `numerics.kernel_correction`).
     corr: Vec<[f64; 9]>,

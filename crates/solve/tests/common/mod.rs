@@ -74,6 +74,7 @@ pub fn particle_set(scene: Scene, parts: Vec<Part>) -> ParticleSet {
             spec: spec.clone(),
             scale: 1.0,
             matrix: None,
+            bar_axis: None,
         })
         .collect();
     let mut set = ParticleSet {
