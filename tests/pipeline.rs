@@ -96,8 +96,9 @@ fn quick_workflow_runs_end_to_end_and_balances() {
         "no recovery after the peak: peak {peak}, end {last}, P_us/k {recovery}"
     );
     // Issue 6's criterion (D3): the peak lies between the elastic and the rigid-plastic
-    // estimates (13.7 and 63.1 mm for the assumed section; the crack reading peaks at 40.9 mm,
-    // the orthotropic one at 68.1 mm, above it).
+    // estimates (13.7 and 63.1 mm for the assumed section). The defaults (axial bars, the volume
+    // form of the stress term) peak at 54.7 mm; the axial bars with METHOD.md's density form at
+    // 66.9 mm and the orthotropic reading at 68.1 mm, both above it (docs/model.md 9.14, 20).
     assert!(
         peak < est.rigid_plastic,
         "peak {peak} above the rigid-plastic estimate {}",

@@ -20,11 +20,14 @@ K2000 section (150 x 250 mm) unless given.
   probe.py bars RUN DX             along the first bottom bar from mid-span: the spacing to the
                                    next bar particle (in dx), sigma_xx of the cell and its plastic
                                    strain, every frame (pairing shows as alternating spacings)
-  probe.py pairs RUN DX [ETA] [EPS] the force that the SPH pair sums carry across the planes
+  probe.py pairs RUN DX [ETA] [EPS] [FORM]
+                                   the force that the SPH pair sums carry across the planes
                                    between particle columns (x < 0.25 m): the bottom's (z < 0.1 m)
                                    split into steel-steel, steel-concrete and concrete-concrete
                                    pairs, the total, and the moment about mid-depth; pair force
-                                   m_a m_b (s_a/rho_a^2 + s_b/rho_b^2) grad W, no viscosity;
+                                   m_a m_b (s_a + s_b)/(rho_a rho_b) grad W (FORM volume, the
+                                   default) or m_a m_b (s_a/rho_a^2 + s_b/rho_b^2) grad W (FORM
+                                   density), as `numerics.stress_form` has it; no viscosity;
                                    EPS > 0: with Monaghan's artificial stress of that epsilon
                                    (n = 4), as `model.artificial_stress` adds it
 """
@@ -147,7 +150,7 @@ def artificial(stress, rho, eps):
     return np.einsum("nij,nj,nkj->nik", q, r, q)
 
 
-def pairs(run, dx, eta=1.3, eps=0.0, depth=0.25):
+def pairs(run, dx, eta=1.3, eps=0.0, form="volume", depth=0.25):
     h = eta * dx
     first = glob.glob(run + "/vtk/frame_0000.vtu")
     if not first:
@@ -163,6 +166,8 @@ def pairs(run, dx, eta=1.3, eps=0.0, depth=0.25):
     for name, x0, d in frames(run):
         p = x0 + d["displacement"]
         a = d["stress"].reshape(-1, 3, 3) / (d["density"] ** 2)[:, None, None]
+        sr = d["stress"].reshape(-1, 3, 3) / d["density"][:, None, None]
+        ir = 1.0 / d["density"]
         art = artificial(d["stress"], d["density"], eps) if eps > 0 else None
         tag = d["tag"].ravel()
         live = d["eroded"].ravel() == 0
@@ -178,7 +183,11 @@ def pairs(run, dx, eta=1.3, eps=0.0, depth=0.25):
             rab = p[left][:, None, :] - p[right][None, :, :]
             r = np.linalg.norm(rab, axis=2)
             g = grad_factor(r)[:, :, None] * rab
-            pair = a[left][:, None] + a[right][None, :]
+            if form == "volume":
+                pair = (sr[left][:, None] * ir[right][None, :, None, None]
+                        + sr[right][None, :] * ir[left][:, None, None, None])
+            else:
+                pair = a[left][:, None] + a[right][None, :]
             if eps > 0:
                 fn = (kernel(r, h) / kernel(dx, h)) ** 4
                 pair = pair + (art[left][:, None] + art[right][None, :]) * fn[:, :, None, None]
@@ -211,6 +220,6 @@ if __name__ == "__main__":
     elif cmd == "bars":
         bars(args[0], float(args[1]))
     elif cmd == "pairs":
-        pairs(args[0], float(args[1]), *map(float, args[2:]))
+        pairs(args[0], float(args[1]), *map(float, args[2:4]), *args[4:5])
     else:
         sys.exit(__doc__)

@@ -4,7 +4,8 @@
 //! with the Verlet lists reused (the steady state: this slow flow never uses up the skin, and an
 //! impact run rebuilds every few hundred steps), then with a fresh search every step.
 //!
-//! `cargo bench -p rcsph-solve` (env `RCSPH_BENCH_N` = particles per edge, `RCSPH_BENCH_STEPS`).
+//! `cargo bench -p rcsph-solve` (env `RCSPH_BENCH_N` = particles per edge, `RCSPH_BENCH_STEPS`,
+//! `RCSPH_BENCH_FORM` = `volume` (default) or `density`, the `numerics.stress_form`).
 
 #[path = "../tests/common/mod.rs"]
 mod common;
@@ -32,7 +33,12 @@ fn main() {
     let steps: u64 = env("RCSPH_BENCH_STEPS", 20);
     let dx = 0.01;
     let side = edge as f64 * dx;
-    let sc = scene(SCENE);
+    let form = std::env::var("RCSPH_BENCH_FORM").unwrap_or_else(|_| "volume".into());
+    let text = SCENE.replace(
+        "[numerics]\n",
+        &format!("[numerics]\nstress_form = \"{form}\"\n"),
+    );
+    let sc = scene(&text);
     // A smooth velocity field so that every term (viscosity included) is active.
     let set = particle_set(
         sc.clone(),
@@ -44,7 +50,7 @@ fn main() {
         ],
     );
     let n = set.len();
-    println!("elastic block: {n} particles ({edge}^3), eta 1.3, {steps} timed steps after 2 warm-up steps");
+    println!("elastic block: {n} particles ({edge}^3), eta 1.3, stress form {form}, {steps} timed steps after 2 warm-up steps");
     println!(
         "{:>7} {:>14} {:>16} {:>20} {:>11} {:>8}",
         "threads", "s/step", "particle-steps/s", "pair interactions/s", "neighbours", "scaling"

@@ -1,7 +1,9 @@
 //! Composite (mixture) particles: a rebar cell that holds a fraction `f` of steel and `1 - f` of
 //! the beam's concrete, bonded (iso-strain, rule of mixtures).
 //!
-//! Both parts see the particle's strain and spin increments; the particle's stress is the sum
+//! Both parts see the particle's strain and spin increments (the steel part, under
+//! `model.axial_bars`, an [`super::axial_bar::AxialBar`], takes only the strain along its bar
+//! from them); the particle's stress is the sum
 //! of the parts' stresses, each part built with its volume fraction as its `scale` (see
 //! [`super::build`]), so the sum is `f sigma_steel + (1 - f) sigma_concrete`. Density and
 //! P-wave modulus are the same mixtures. The steel part keeps the real bar's `E A`, `fy A` and
