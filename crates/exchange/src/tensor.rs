@@ -144,7 +144,11 @@ fn split(t: &Sym6, size: f64) -> Split {
         row[i] -= apart;
         row
     });
-    let c = [cross(&m[0], &m[1]), cross(&m[0], &m[2]), cross(&m[1], &m[2])];
+    let c = [
+        cross(&m[0], &m[1]),
+        cross(&m[0], &m[2]),
+        cross(&m[1], &m[2]),
+    ];
     let v = unit(
         *c.iter()
             .max_by(|x, y| dot3(x, x).total_cmp(&dot3(y, y)))
@@ -284,10 +288,13 @@ mod tests {
             [1e-300, 2e-300, -1e-300],
         ] {
             for _ in 0..50 {
-                let r = nalgebra::Rotation3::from_euler_angles(3.0 * rnd(), 3.0 * rnd(), 3.0 * rnd())
-                    .into_inner();
+                let r =
+                    nalgebra::Rotation3::from_euler_angles(3.0 * rnd(), 3.0 * rnd(), 3.0 * rnd())
+                        .into_inner();
                 let d = nalgebra::Vector3::new(diag[0], diag[1], diag[2]);
-                cases.push(from_matrix(&(r * Matrix3::from_diagonal(&d) * r.transpose())));
+                cases.push(from_matrix(
+                    &(r * Matrix3::from_diagonal(&d) * r.transpose()),
+                ));
             }
         }
         cases.push([2.0, -1.0, 0.0, 0.0, 0.0, 0.0]);
@@ -296,7 +303,10 @@ mod tests {
             let want = principal_values(t);
             let got = principal_values_closed(t);
             for k in 0..3 {
-                assert!((got[k] - want[k]).abs() <= 1e-13 * size, "{t:?}: {got:?} {want:?}");
+                assert!(
+                    (got[k] - want[k]).abs() <= 1e-13 * size,
+                    "{t:?}: {got:?} {want:?}"
+                );
             }
             // The tensile part T of A: A - T and T share eigenvectors, so T (A - T) = 0, and
             // T's eigenvalues are max(l_i, 0). (nalgebra's eigenvectors of close eigenvalues
@@ -308,14 +318,20 @@ mod tests {
             let pos = want.map(|v| v.max(0.0));
             let vals = principal_values(&got);
             for k in 0..3 {
-                assert!((vals[k] - pos[k]).abs() <= 1e-12 * size, "{t:?}: {vals:?} {pos:?}");
+                assert!(
+                    (vals[k] - pos[k]).abs() <= 1e-12 * size,
+                    "{t:?}: {vals:?} {pos:?}"
+                );
             }
             let (vals, q) = principal_frame(t);
             let pos = vals.map(|v| v.max(0.0));
             let d = nalgebra::Vector3::new(pos[0], pos[1], pos[2]);
             let reference = from_matrix(&(q * Matrix3::from_diagonal(&d) * q.transpose()));
             for k in 0..6 {
-                assert!((got[k] - reference[k]).abs() <= 1e-9 * size, "{t:?}: {got:?}");
+                assert!(
+                    (got[k] - reference[k]).abs() <= 1e-9 * size,
+                    "{t:?}: {got:?}"
+                );
             }
         }
     }

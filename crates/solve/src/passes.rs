@@ -459,15 +459,24 @@ mod tests {
             let scale_l = l_uniform.iter().fold(0.0f64, |a, b| a.max(b.abs()));
             let scale_a = 3e6 / 2350.0; // sigma / (rho dx)
             for k in 0..9 {
-                assert!((l_vol[k] - l_uniform[k]).abs() < 1e-12 * scale_l, "L[{k}] at {ix}");
+                assert!(
+                    (l_vol[k] - l_uniform[k]).abs() < 1e-12 * scale_l,
+                    "L[{k}] at {ix}"
+                );
                 // The two forms agree where the density is uniform.
                 assert!((l_den_uniform[k] - l_uniform[k]).abs() < 1e-12 * scale_l);
             }
             let l_err = (0..9).fold(0.0f64, |a, k| a.max((l_den[k] - l_uniform[k]).abs()));
-            assert!(l_err > 0.1 * scale_l, "density form L error {l_err} at {ix}");
+            assert!(
+                l_err > 0.1 * scale_l,
+                "density form L error {l_err} at {ix}"
+            );
             for k in 0..3 {
                 assert!(a_uniform[k].abs() < 1e-9 * scale_a, "{a_uniform:?}");
-                assert!(a_vol[k].abs() < 1e-9 * scale_a, "volume form {a_vol:?} at {ix}");
+                assert!(
+                    a_vol[k].abs() < 1e-9 * scale_a,
+                    "volume form {a_vol:?} at {ix}"
+                );
             }
             let a_den_max = a_den.iter().fold(0.0f64, |a, b| a.max(b.abs()));
             println!(

@@ -268,10 +268,16 @@ fn stretched_across_the_bar_the_axial_steel_keeps_its_yield_force_and_iso_strain
     }
     let bilinear = F * (fy + e * h_mod / (e + h_mod) * (3e-3 - fy / e));
     let (axial, iso) = (steel_xx[0], steel_xx[1]);
-    assert!((axial.0 / bilinear - 1.0).abs() < 1e-12, "{axial:?} {bilinear}");
+    assert!(
+        (axial.0 / bilinear - 1.0).abs() < 1e-12,
+        "{axial:?} {bilinear}"
+    );
     assert_eq!(axial.1, 0.0);
     // Measured: 3.1 times (1133 MPa of steel at fy = 366 MPa).
-    assert!(iso.0 > 2.5 * bilinear, "iso-strain steel part {iso:?}, bilinear {bilinear}");
+    assert!(
+        iso.0 > 2.5 * bilinear,
+        "iso-strain steel part {iso:?}, bilinear {bilinear}"
+    );
 }
 
 /// check_instance: a composite needs 0 < scale < 1 and a valid matrix spec.

@@ -168,7 +168,14 @@ mod tests {
         let n = 1000;
         let total = 5e-3;
         for _ in 0..n {
-            m.update(&mut s, &mut h, &step([total / n as f64, 0.0, 0.0, 0.0, 0.0, 0.0], Matrix3::zeros()));
+            m.update(
+                &mut s,
+                &mut h,
+                &step(
+                    [total / n as f64, 0.0, 0.0, 0.0, 0.0, 0.0],
+                    Matrix3::zeros(),
+                ),
+            );
         }
         // Bilinear: fy + E H / (E + H) (eps - fy / E), exact for any step size past yield.
         let expected = FY + E * H / (E + H) * (total - FY / E);
@@ -183,7 +190,11 @@ mod tests {
         let mut s = [0.0; 6];
         // What cracked concrete does to a bar cell: large lateral strains and shear.
         for _ in 0..100 {
-            m.update(&mut s, &mut h, &step([0.0, 4e-5, -2e-5, 0.0, 3e-5, 0.0], Matrix3::zeros()));
+            m.update(
+                &mut s,
+                &mut h,
+                &step([0.0, 4e-5, -2e-5, 0.0, 3e-5, 0.0], Matrix3::zeros()),
+            );
         }
         assert_eq!(s, [0.0; 6]);
         assert_eq!(h[EPS_P], 0.0);
@@ -194,13 +205,21 @@ mod tests {
         // Axis (3, 4, 0)/5 under uniaxial strain e along x: axial strain e * 9/25.
         let (m, mut h) = bar([0.6, 0.8, 0.0]);
         let mut s = [0.0; 6];
-        m.update(&mut s, &mut h, &step([1e-4, 0.0, 0.0, 0.0, 0.0, 0.0], Matrix3::zeros()));
+        m.update(
+            &mut s,
+            &mut h,
+            &step([1e-4, 0.0, 0.0, 0.0, 0.0, 0.0], Matrix3::zeros()),
+        );
         let axial = E * 1e-4 * 0.36;
         assert!((h[S] / axial - 1.0).abs() < 1e-12);
         assert!((s[3] / (axial * 0.48) - 1.0).abs() < 1e-12);
         // A pure shear strain along the axis pair: d.deps.d = 2 e_xy dx dy.
         let (m, mut h) = bar([0.6, 0.8, 0.0]);
-        m.update(&mut s, &mut h, &step([0.0, 0.0, 0.0, 1e-4, 0.0, 0.0], Matrix3::zeros()));
+        m.update(
+            &mut s,
+            &mut h,
+            &step([0.0, 0.0, 0.0, 1e-4, 0.0, 0.0], Matrix3::zeros()),
+        );
         assert!((h[S] / (E * 2e-4 * 0.48) - 1.0).abs() < 1e-12);
     }
 
@@ -210,7 +229,11 @@ mod tests {
         // the stress lies along y, with the same magnitude.
         let (m, mut h) = bar([1.0, 0.0, 0.0]);
         let mut s = [0.0; 6];
-        m.update(&mut s, &mut h, &step([1e-3, 0.0, 0.0, 0.0, 0.0, 0.0], Matrix3::zeros()));
+        m.update(
+            &mut s,
+            &mut h,
+            &step([1e-3, 0.0, 0.0, 0.0, 0.0, 0.0], Matrix3::zeros()),
+        );
         let s_axial = h[S];
         let n = 2000;
         let a = std::f64::consts::FRAC_PI_2 / n as f64;
@@ -222,7 +245,10 @@ mod tests {
         assert_eq!(h[S], s_axial);
         // The forward-Euler turn with renormalisation lags by O(a): angle atan(a) per step.
         let turned = (n as f64 * a.atan()).sin();
-        assert!((s[1] / (s_axial * turned * turned) - 1.0).abs() < 1e-9, "{s:?}");
+        assert!(
+            (s[1] / (s_axial * turned * turned) - 1.0).abs() < 1e-9,
+            "{s:?}"
+        );
         assert!(s[0].abs() < 1e-6 * s_axial);
     }
 
@@ -242,6 +268,9 @@ mod tests {
         }
         let stored = m.stored_energy(&s, &h);
         assert!(dissipated > 0.5 * work);
-        assert!((work - stored - dissipated).abs() < 2e-3 * work, "{work} {stored} {dissipated}");
+        assert!(
+            (work - stored - dissipated).abs() < 2e-3 * work,
+            "{work} {stored} {dissipated}"
+        );
     }
 }

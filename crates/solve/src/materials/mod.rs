@@ -272,10 +272,10 @@ pub fn build(
         None => build_spec(&instance.spec, s, switches),
         Some(m) => {
             let bar = match (&instance.spec, instance.bar_axis) {
-                (MaterialSpec::VonMises(v), Some(axis)) if switches.axial_bars => Box::new(
-                    axial_bar::AxialBar::new(&von_mises_params(v, s), axis),
-                )
-                    as Box<dyn Material>,
+                (MaterialSpec::VonMises(v), Some(axis)) if switches.axial_bars => {
+                    Box::new(axial_bar::AxialBar::new(&von_mises_params(v, s), axis))
+                        as Box<dyn Material>
+                }
                 _ => build_spec(&instance.spec, s, switches),
             };
             Box::new(composite::Composite::new(
