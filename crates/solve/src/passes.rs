@@ -24,6 +24,23 @@ use rayon::prelude::*;
 use rcsph_exchange::tensor::Sym6;
 use rcsph_exchange::Tag;
 
+/// Calls `f::<A, B, C>(args)` with the three runtime flags as const generics, so that each
+/// switch of a pass is compiled out where it is off.
+macro_rules! const_dispatch {
+    (($a:expr, $b:expr, $c:expr), $f:ident($($arg:expr),*)) => {
+        match ($a, $b, $c) {
+            (true, true, true) => $f::<true, true, true>($($arg),*),
+            (true, true, false) => $f::<true, true, false>($($arg),*),
+            (true, false, true) => $f::<true, false, true>($($arg),*),
+            (true, false, false) => $f::<true, false, false>($($arg),*),
+            (false, true, true) => $f::<false, true, true>($($arg),*),
+            (false, true, false) => $f::<false, true, false>($($arg),*),
+            (false, false, true) => $f::<false, false, true>($($arg),*),
+            (false, false, false) => $f::<false, false, false>($($arg),*),
+        }
+    };
+}
+
 /// Per-particle inputs of the passes over real particles followed by ghosts.
 pub struct Ext<'a> {
     pub pos: &'a [[f64; 3]],
@@ -128,21 +145,10 @@ pub fn rates(
 ) {
     pairs.prepare(out.count.len(), nb.stride());
     let (psi, tags) = xsph.unwrap_or((0.0, &[]));
-    macro_rules! go {
-        ($x:literal, $c:literal, $v:literal) => {
-            rates_impl::<$x, $c, $v>(nb, e, out, psi, tags, pairs)
-        };
-    }
-    match (xsph.is_some(), correct, volume) {
-        (true, false, true) => go!(true, false, true),
-        (false, false, true) => go!(false, false, true),
-        (true, true, true) => go!(true, true, true),
-        (false, true, true) => go!(false, true, true),
-        (true, false, false) => go!(true, false, false),
-        (false, false, false) => go!(false, false, false),
-        (true, true, false) => go!(true, true, false),
-        (false, true, false) => go!(false, true, false),
-    }
+    const_dispatch!(
+        (xsph.is_some(), correct, volume),
+        rates_impl(nb, e, out, psi, tags, pairs)
+    );
 }
 
 fn rates_impl<const XSPH: bool, const CORR: bool, const VOL: bool>(
@@ -245,21 +251,10 @@ pub fn accelerations(
     let corr = !e.pr2.is_empty();
     let volume = !e.irho.is_empty();
     let (w_dx, n) = m.artificial_stress.unwrap_or((1.0, 0.0));
-    macro_rules! go {
-        ($a:literal, $c:literal, $v:literal) => {
-            acc_impl::<$a, $c, $v>(pairs, count, e, m, w_dx, n, acc, visc)
-        };
-    }
-    match (m.artificial_stress.is_some(), corr, volume) {
-        (true, false, true) => go!(true, false, true),
-        (false, false, true) => go!(false, false, true),
-        (true, true, true) => go!(true, true, true),
-        (false, true, true) => go!(false, true, true),
-        (true, false, false) => go!(true, false, false),
-        (false, false, false) => go!(false, false, false),
-        (true, true, false) => go!(true, true, false),
-        (false, true, false) => go!(false, true, false),
-    }
+    const_dispatch!(
+        (m.artificial_stress.is_some(), corr, volume),
+        acc_impl(pairs, count, e, m, w_dx, n, acc, visc)
+    );
 }
 
 #[allow(clippy::too_many_arguments)]
