@@ -1,6 +1,7 @@
 //! `workflows/study/table.sh`, the study's table and Richardson step, on synthetic runs whose
 //! answer is known: a first-order sequence must give p = 1 and its limit; a diverging and a
-//! non-monotone sequence must be refused rather than extrapolated.
+//! non-monotone sequence must be refused rather than extrapolated, and every run's error against
+//! the limit goes into the table and `pareto.csv`.
 
 use std::fs;
 use std::path::Path;
@@ -24,7 +25,8 @@ fn case(out: &Path, dx: &str, peak: f64) {
     .unwrap();
 }
 
-fn table(peaks: [f64; 3]) -> String {
+/// The table's Markdown, and `pareto.csv` where the script wrote one.
+fn table_and_pareto(peaks: [f64; 3]) -> (String, Option<String>) {
     let dir = tempfile::tempdir().unwrap();
     for (dx, p) in ["0.01", "0.02", "0.04"].iter().zip(peaks) {
         case(dir.path(), dx, p);
@@ -40,7 +42,12 @@ fn table(peaks: [f64; 3]) -> String {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    String::from_utf8(out.stdout).unwrap()
+    let pareto = fs::read_to_string(dir.path().join("pareto.csv")).ok();
+    (String::from_utf8(out.stdout).unwrap(), pareto)
+}
+
+fn table(peaks: [f64; 3]) -> String {
+    table_and_pareto(peaks).0
 }
 
 #[test]
@@ -55,6 +62,16 @@ fn first_order_sequence_extrapolates_to_its_limit() {
     assert!(
         t.contains("| dx0.01_eta1.3_cfl0.3 | 10 | 20 | 3.0 |"),
         "{t}"
+    );
+    // Every row gets its error against the limit, in the table and in pareto.csv.
+    assert!(t.contains("| 1.0e-04 | +4.0 % |"), "{t}");
+    let (_, pareto) = table_and_pareto([0.102, 0.104, 0.108]);
+    assert_eq!(
+        pareto.as_deref(),
+        Some(
+            "case,wall_s,peak_m,error\ndx0.01_eta1.3_cfl0.3,3.0,0.102,0.02\n\
+             dx0.02_eta1.3_cfl0.3,3.0,0.104,0.04\ndx0.04_eta1.3_cfl0.3,3.0,0.108,0.08\n"
+        )
     );
 }
 
@@ -75,6 +92,7 @@ fn diverging_and_non_monotone_sequences_are_refused() {
         t.contains("(they diverge): no Richardson extrapolation"),
         "{t}"
     );
-    let t = table([0.110, 0.120, 0.100]);
+    let (t, pareto) = table_and_pareto([0.110, 0.120, 0.100]);
     assert!(t.contains("not monotone in dx"), "{t}");
+    assert_eq!(pareto, None, "no reference, no pareto.csv");
 }

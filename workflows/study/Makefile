@@ -9,6 +9,7 @@
 #   make -C workflows/study tensionoff elastic    25, 16.7, 12.5 mm without tension damage / elastic
 #   make -C workflows/study table                 out/table.md from every finished run
 #   make -C workflows/study figures               history overlays, out/*.png, copied to docs/figures/study_*
+#   make -C workflows/study pareto                wall time against peak error, out/pareto.png (after table)
 #   make -C workflows/study resolution DXS="0.025 0.0125 0.01" -j2
 #
 # dx must divide the section (150 x 250 mm) and the length (2.4 m): 25, 16.67, 12.5, 10 mm do;
@@ -31,7 +32,7 @@ DXS     ?= 0.025 0.0166666666666667 0.0125
 ETAS    ?= 1.2 1.5
 CFLS    ?= 0.1 0.5
 
-.PHONY: resolution eta cfl noerosion quarter impactor corrected tensionoff elastic table figures tools
+.PHONY: resolution eta cfl noerosion quarter impactor corrected tensionoff elastic table figures pareto tools
 .SECONDARY:
 .DELETE_ON_ERROR:
 
@@ -127,12 +128,22 @@ table:
 BASE := $(OUT)/$(call name,0.025,1.3,0.3)/run
 FIGDIR ?= $(ROOT)/docs/figures
 figures: | tools
-	$(BIN)/rcsph-post compare -o $(OUT)/resolution.png $(wildcard $(OUT)/dx*_eta1.3_cfl0.3/run)
-	$(BIN)/rcsph-post compare -o $(OUT)/eta.png $(BASE) $(wildcard $(OUT)/dx0.025_eta1.[25]_cfl0.3/run)
-	$(BIN)/rcsph-post compare -o $(OUT)/cfl.png $(BASE) $(wildcard $(OUT)/dx0.025_eta1.3_cfl0.[15]/run)
-	$(BIN)/rcsph-post compare -o $(OUT)/variants.png $(BASE) $(wildcard $(OUT)/*_noerosion/run $(OUT)/*_quarter/run)
-	$(BIN)/rcsph-post compare -o $(OUT)/impactor.png $(wildcard $(OUT)/*_rigidflat/run $(OUT)/*_steelbox/run $(OUT)/*_steelboxcontact/run)
-	$(BIN)/rcsph-post compare -o $(OUT)/corrected.png $(wildcard $(OUT)/dx*_eta1.3_cfl0.3/run $(OUT)/*_corrected/run)
-	$(BIN)/rcsph-post compare -o $(OUT)/tensionoff.png $(wildcard $(OUT)/*_tensionoff/run)
+	@set -e; fig() { name=$$1; shift; [ $$# -gt 0 ] || { echo "figures: no runs for $$name, skipped"; return 0; }; \
+	  $(BIN)/rcsph-post compare -o $(OUT)/$$name.png "$$@"; mkdir -p $(FIGDIR); \
+	  cp $(OUT)/$$name.png $(FIGDIR)/study_$$name.png; cp $(OUT)/$$name.csv $(FIGDIR)/study_$$name.csv; }; \
+	fig resolution $(wildcard $(OUT)/dx*_eta1.3_cfl0.3/run); \
+	fig eta $(wildcard $(BASE) $(OUT)/dx0.025_eta1.[25]_cfl0.3/run); \
+	fig cfl $(wildcard $(BASE) $(OUT)/dx0.025_eta1.3_cfl0.[15]/run); \
+	fig variants $(wildcard $(BASE) $(OUT)/*_noerosion/run $(OUT)/*_quarter/run); \
+	fig impactor $(wildcard $(OUT)/*_rigidflat/run $(OUT)/*_steelbox/run $(OUT)/*_steelboxcontact/run); \
+	fig corrected $(wildcard $(OUT)/*_corrected/run); \
+	fig tensionoff $(wildcard $(OUT)/*_tensionoff/run)
+
+# Wall time against the error of the peak for every finished run (the reference is table.sh's
+# Richardson limit of the three finest resolution runs), with its Pareto front.
+pareto: table | tools
+	@[ -f $(OUT)/pareto.csv ] || { echo "pareto: no Richardson reference (see $(OUT)/table.md)"; exit 1; }
+	$(BIN)/rcsph-post pareto $(OUT)/pareto.csv -o $(OUT)/pareto.png
 	mkdir -p $(FIGDIR)
-	for f in resolution eta cfl variants impactor corrected tensionoff; do cp $(OUT)/$$f.png $(FIGDIR)/study_$$f.png; cp $(OUT)/$$f.csv $(FIGDIR)/study_$$f.csv; done
+	cp $(OUT)/pareto.png $(FIGDIR)/study_pareto.png; cp $(OUT)/pareto.csv $(FIGDIR)/study_pareto.csv
+	cp $(OUT)/pareto.front.csv $(FIGDIR)/study_pareto.front.csv

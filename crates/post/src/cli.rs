@@ -1,10 +1,11 @@
 //! The command line: `rcsph-post RUNDIR [--levels ..] [--frames ..]` and
-//! `rcsph-post compare RUN... -o FIG.png`. Parses, runs, prints what was written, and turns
+//! `rcsph-post compare RUN... -o FIG.png` and `rcsph-post pareto TABLE.csv -o FIG.png`. Parses, runs, prints what was written, and turns
 //! errors into a message on stderr and the exit status of [`PostError::exit_code`].
 
 use crate::compare::compare;
 use crate::cracks::Levels;
 use crate::error::PostError;
+use crate::pareto::pareto;
 use crate::pipeline::{post_run, FrameSelection, PostOptions};
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -43,6 +44,15 @@ pub enum Command {
         #[arg(short = 'o', long = "output", required = true)]
         output: PathBuf,
     },
+    /// Wall time against |error| of a study's runs, log-log, with the Pareto front; writes
+    /// FIG.png and FIG.front.csv (the front).
+    Pareto {
+        /// CSV with the columns case, wall_s, error (relative, signed), e.g. a study's pareto.csv.
+        table: PathBuf,
+        /// Output figure (.png); the front's CSV goes next to it with the same stem.
+        #[arg(short = 'o', long = "output", required = true)]
+        output: PathBuf,
+    },
 }
 
 /// Runs the command line `args` (including the program name); returns the exit status.
@@ -71,6 +81,11 @@ fn execute(cli: Cli) -> Result<(), PostError> {
     match (cli.command, cli.rundir) {
         (Some(Command::Compare { runs, output }), _) => {
             let csv = compare(&runs, &output)?;
+            println!("wrote {}", output.display());
+            println!("wrote {}", csv.display());
+        }
+        (Some(Command::Pareto { table, output }), _) => {
+            let csv = pareto(&table, &output)?;
             println!("wrote {}", output.display());
             println!("wrote {}", csv.display());
         }

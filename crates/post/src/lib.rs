@@ -4,7 +4,8 @@
 //! - [`vtk`] converts frames to VTU files and the `series.pvd` collection (ParaView, pyvista);
 //! - [`cracks`] classifies particles by largest principal strain against crack levels (counts,
 //!   CSV, VTU) and [`crackmap`] draws the side view;
-//! - [`plots`] draws the history plots, [`compare`] overlays several runs;
+//! - [`plots`] draws the history plots, [`compare`] overlays several runs, [`pareto`] draws a
+//!   study's wall time against error with its Pareto front;
 //! - [`pipeline`] runs it all for one run directory, [`cli`] is the command line;
 //! - [`font`] bundles the font the pictures use, [`error`] the two kinds of failure.
 
@@ -15,6 +16,7 @@ pub mod cracks;
 pub mod error;
 pub mod font;
 pub mod history;
+pub mod pareto;
 pub mod pipeline;
 pub mod plots;
 pub mod rundir;

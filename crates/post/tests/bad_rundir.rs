@@ -199,4 +199,12 @@ fn bad_options_exit_2() {
         ],
         &["missing", "does not exist"],
     );
+    let table = tmp.path().join("study.csv");
+    std::fs::write(&table, "case,wall_s,error\ndx0.025,-4,0.1\n").unwrap();
+    let t = table.to_str().unwrap();
+    expect_bad(
+        &["pareto", t, "-o", "p.png"],
+        &["study.csv", "line 2", "wall_s", "positive"],
+    );
+    expect_bad(&["pareto", "nope.csv", "-o", "p.png"], &["nope.csv"]);
 }
