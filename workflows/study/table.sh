@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Tabulates the study's finished runs (OUT/*/run/summary.json and history.csv) as Markdown.
-# Residual = mid-span deflection at the end of the run; energy error = largest |energy_error|.
+# Residual = mid-span deflection at the end of the run; eroded = particles eroded by then;
+# energy error = largest |energy_error|.
 # The reference is the Richardson extrapolation of the peaks of the three finest resolution runs
 # (eta 1.3, cfl 0.3), with the observed order p solved from
 # (f1 - f2)/(f2 - f3) = (h1^p - h2^p)/(h2^p - h3^p) by bisection; every run gets the error of
@@ -19,8 +20,9 @@ for s in "$out"/*/run/summary.json; do
         -v wall="$(num "$s" wall_s)" -v pss="$(num "$s" particle_steps_per_s)" \
         -v peak="$(num "$s" peak_midspan_disp_m)" -v tpeak="$(num "$s" peak_midspan_time_s)" '
         NR == 1 { for (i = 1; i <= NF; i++) col[$i] = i; next }
-        { d = $col["midspan_disp_m"]; e = $col["energy_error"]; if (e < 0) e = -e; if (e > emax) emax = e }
-        END { printf "%s %s %s %s %s %s %s %s %s\n", name, parts, steps, wall, pss, peak, tpeak, d, emax }
+        { d = $col["midspan_disp_m"]; e = $col["energy_error"]; if (e < 0) e = -e; if (e > emax) emax = e
+          ero = ("eroded" in col) ? $col["eroded"] : "-" }
+        END { printf "%s %s %s %s %s %s %s %s %s %s\n", name, parts, steps, wall, pss, peak, tpeak, d, emax, ero }
     ' "$run/history.csv" >> "$rows"
 done
 # Richardson from the three finest resolution runs: "ok P FINF H1 H2 H3 F1 F2 F3 W1 W2 W3" or
@@ -46,12 +48,12 @@ rich=$(grep '_eta1.3_cfl0.3 ' "$rows" | sed 's/^dx\([0-9.]*\)_/\1 /' | sort -g |
 set -- $rich
 finf=none
 [ "$1" = ok ] && finf=$3
-echo "| case | particles | steps | wall (s) | particle-steps/s | peak (mm) | time to peak (ms) | residual at end (mm) | energy error | peak error vs reference |"
-echo "|---|---|---|---|---|---|---|---|---|---|"
+echo "| case | particles | steps | wall (s) | particle-steps/s | peak (mm) | time to peak (ms) | residual at end (mm) | eroded at end | energy error | peak error vs reference |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|"
 same='^dx[0-9.]+_eta[0-9.]+_cfl[0-9.]+(_quarter|_corrected)?$'
 sort -k1,1 "$rows" | awk -v finf="$finf" -v same="$same" '{
     err = (finf == "none") ? "-" : ($1 !~ same) ? "(other model)" : sprintf("%+.1f %%", 100 * ($6 - finf) / finf);
-    printf "| %s | %d | %d | %.1f | %.3g | %.2f | %.2f | %.2f | %.1e | %s |\n", $1, $2, $3, $4, $5, 1e3*$6, 1e3*$7, 1e3*$8, $9, err }'
+    printf "| %s | %d | %d | %.1f | %.3g | %.2f | %.2f | %.2f | %s | %.1e | %s |\n", $1, $2, $3, $4, $5, 1e3*$6, 1e3*$7, 1e3*$8, $10, $9, err }'
 if [ "$1" = ok ]; then
     printf '\nRichardson from dx = %s, %s, %s m: observed order p = %.2f, extrapolated peak %.2f mm.\n\n' \
         "$4" "$5" "$6" "$2" "$(awk -v f="$3" 'BEGIN { print 1e3 * f }')"

@@ -316,10 +316,11 @@ fn acc_impl<const AS: bool, const CORR: bool, const VOL: bool>(
                     // The stresses through the corrected gradient; viscosity and artificial
                     // stress keep the plain one (the viscous term stays dissipative pair by pair).
                     let mut da = if VOL {
-                        let (pa, pb) = (&e.pr2[i], &e.pr2[j]);
+                        // Volume form: (sigma_a / rho_a) B_a / rho_b + (sigma_b / rho_b) B_b / rho_a.
                         let (ca, cb) = (e.irho[j], e.irho[i]);
-                        let pab = std::array::from_fn(|k| ca * pa[k] + cb * pb[k]);
-                        kernel_correction::acceleration(mj, &pab, &[0.0; 9], p, &grad)
+                        let pa = e.pr2[i].map(|x| ca * x);
+                        let pb = e.pr2[j].map(|x| cb * x);
+                        kernel_correction::acceleration(mj, &pa, &pb, p, &grad)
                     } else {
                         kernel_correction::acceleration(mj, &e.pr2[i], &e.pr2[j], p, &grad)
                     };
