@@ -7,7 +7,7 @@
 
 use crate::error::{PostError, Result};
 use crate::font::{ensure_registered, FAMILY};
-use crate::plots::PLOT_SIZE;
+use crate::plots::{draw_legend, line_color, PLOT_SIZE};
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 
@@ -179,8 +179,7 @@ pub fn pareto(table: &Path, fig: &Path) -> Result<PathBuf> {
         .light_line_style(RGBColor(235, 235, 235))
         .draw()
         .map_err(|e| err(&e))?;
-    let blue = RGBColor(31, 119, 180);
-    let red = RGBColor(214, 39, 40);
+    let (blue, red) = (line_color(0), line_color(1));
     chart
         .draw_series(LineSeries::new(
             on_front
@@ -210,14 +209,7 @@ pub fn pareto(table: &Path, fig: &Path) -> Result<PathBuf> {
                 )])
             .map_err(|e| err(&e))?;
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.9))
-        .border_style(BLACK)
-        .label_font((FAMILY, 20))
-        .draw()
-        .map_err(|e| err(&e))?;
+    draw_legend(&mut chart, fig)?;
     root.present().map_err(|e| err(&e))?;
 
     let mut csv = String::from("case,wall_s,error\n");

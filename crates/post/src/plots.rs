@@ -116,6 +116,17 @@ pub fn line_chart(
                 PathElement::new(vec![(x, y), (x + 24, y)], color.stroke_width(3))
             });
     }
+    draw_legend(&mut chart, path)?;
+    root.present().map_err(|e| err(&e))?;
+    Ok(())
+}
+
+/// The legend box every chart uses (upper right, white, framed); `path` names the figure in
+/// the error.
+pub fn draw_legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    path: &Path,
+) -> Result<()> {
     chart
         .configure_series_labels()
         .position(SeriesLabelPosition::UpperRight)
@@ -123,9 +134,7 @@ pub fn line_chart(
         .border_style(BLACK)
         .label_font((FAMILY, 20))
         .draw()
-        .map_err(|e| err(&e))?;
-    root.present().map_err(|e| err(&e))?;
-    Ok(())
+        .map_err(|e| PostError::output(path, format!("cannot draw the plot: {e}")))
 }
 
 fn scaled(v: &[f64], s: f64) -> Vec<f64> {
