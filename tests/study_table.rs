@@ -1,7 +1,8 @@
 //! `workflows/study/table.sh`, the study's table and Richardson step, on synthetic runs whose
 //! answer is known: a first-order sequence must give p = 1 and its limit; a diverging and a
 //! non-monotone sequence must be refused rather than extrapolated, and every run's error against
-//! the limit goes into the table and `pareto.csv`.
+//! the limit goes into the table and `pareto.csv`. A study split over two output folders, the
+//! older one's rows carried in its `rows.txt`, gives the table of one folder holding every run.
 
 use std::fs;
 use std::path::Path;
@@ -31,19 +32,26 @@ fn table_and_pareto(peaks: [f64; 3]) -> (String, Option<String>) {
     for (dx, p) in ["0.01", "0.02", "0.04"].iter().zip(peaks) {
         case(dir.path(), dx, p);
     }
+    let t = run_table(dir.path(), &[]);
+    let pareto = fs::read_to_string(dir.path().join("pareto.csv")).ok();
+    (t, pareto)
+}
+
+/// `table.sh OUT [EARLIER_ROWS...]`'s Markdown.
+fn run_table(out: &Path, earlier: &[&Path]) -> String {
     let script = rcsph_e2e::root().join("workflows/study/table.sh");
-    let out = Command::new("bash")
+    let res = Command::new("bash")
         .arg(script)
-        .arg(dir.path())
+        .arg(out)
+        .args(earlier)
         .output()
         .unwrap();
     assert!(
-        out.status.success(),
+        res.status.success(),
         "{}",
-        String::from_utf8_lossy(&out.stderr)
+        String::from_utf8_lossy(&res.stderr)
     );
-    let pareto = fs::read_to_string(dir.path().join("pareto.csv")).ok();
-    (String::from_utf8(out.stdout).unwrap(), pareto)
+    String::from_utf8(res.stdout).unwrap()
 }
 
 fn table(peaks: [f64; 3]) -> String {
@@ -95,4 +103,41 @@ fn diverging_and_non_monotone_sequences_are_refused() {
     let (t, pareto) = table_and_pareto([0.110, 0.120, 0.100]);
     assert!(t.contains("not monotone in dx"), "{t}");
     assert_eq!(pareto, None, "no reference, no pareto.csv");
+}
+
+#[test]
+fn earlier_rows_complete_a_study_split_over_two_folders() {
+    let peaks = [("0.01", 0.102), ("0.02", 0.104), ("0.04", 0.108)];
+    let whole = tempfile::tempdir().unwrap();
+    for (dx, p) in peaks {
+        case(whole.path(), dx, p);
+    }
+    let expected = run_table(whole.path(), &[]);
+    // The two coarse runs were made first, elsewhere; only their rows.txt is left.
+    let first = tempfile::tempdir().unwrap();
+    for (dx, p) in &peaks[1..] {
+        case(first.path(), dx, *p);
+    }
+    run_table(first.path(), &[]);
+    let rows = first.path().join("rows.txt");
+    let later = tempfile::tempdir().unwrap();
+    case(later.path(), peaks[0].0, peaks[0].1);
+    assert_eq!(run_table(later.path(), &[rows.as_path()]), expected);
+    assert_eq!(
+        fs::read_to_string(later.path().join("rows.txt")).unwrap(),
+        fs::read_to_string(whole.path().join("rows.txt")).unwrap()
+    );
+    // A run in the folder wins over an earlier row of the same name.
+    let stale = later.path().join("stale.txt");
+    fs::write(
+        &stale,
+        "dx0.01_eta1.3_cfl0.3 10 20 3.0 66.0 0.5 0.04 0.5 1e-4 -\n",
+    )
+    .unwrap();
+    assert_eq!(
+        run_table(later.path(), &[rows.as_path(), stale.as_path()]),
+        expected
+    );
+    // Without them the study has two resolutions and no extrapolation.
+    assert!(run_table(first.path(), &[]).contains("fewer than three resolution runs"));
 }

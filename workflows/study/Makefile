@@ -8,6 +8,7 @@
 #   make -C workflows/study corrected             25 and 16.7 mm with the corrected kernel gradient
 #   make -C workflows/study tensionoff elastic    25, 16.7, 12.5 mm without tension damage / elastic
 #   make -C workflows/study table                 out/table.md from every finished run
+#   make -C workflows/study table EARLIER=F       ... and the rows in F of runs out/ no longer has
 #   make -C workflows/study figures               history overlays, out/*.png, copied to docs/figures/study_*
 #   make -C workflows/study pareto                wall time against peak error, out/pareto.png (after table)
 #   make -C workflows/study resolution DXS="0.025 0.0125 0.01" -j2
@@ -119,8 +120,11 @@ corrected: $(foreach c,$(CORR_CASES),$(OUT)/$(c)/run/summary.json)
 tensionoff: $(foreach c,$(TOFF_CASES),$(OUT)/$(c)/run/summary.json)
 elastic: $(foreach c,$(ELASTIC_CASES),$(OUT)/$(c)/run/summary.json)
 
+# EARLIER: files of rows (table.sh's OUT/rows.txt) of runs made elsewhere, e.g. the committed
+# ../../docs/figures/study_rows.txt, so that a study can grow by one resolution at a time.
+EARLIER ?=
 table:
-	./table.sh $(OUT) > $(OUT)/table.md
+	./table.sh $(OUT) $(EARLIER) > $(OUT)/table.md
 	cat $(OUT)/table.md
 
 # Mid-span histories of the finished runs of each sweep on one plot (rcsph-post compare), with
@@ -147,3 +151,4 @@ pareto: table | tools
 	mkdir -p $(FIGDIR)
 	cp $(OUT)/pareto.png $(FIGDIR)/study_pareto.png; cp $(OUT)/pareto.csv $(FIGDIR)/study_pareto.csv
 	cp $(OUT)/pareto.front.csv $(FIGDIR)/study_pareto.front.csv
+	cp $(OUT)/rows.txt $(FIGDIR)/study_rows.txt

@@ -8,8 +8,16 @@
 # its peak against it where it is the same model at other numerical settings (dx, eta, cfl, the
 # quarter model, the corrected gradient; not erosion off or another impactor), and
 # OUT/pareto.csv (case,wall_s,peak_m,error) of those rows feeds `rcsph-post pareto`.
+#
+#   table.sh [OUT [EARLIER_ROWS...]]
+#
+# Every run's row (name particles steps wall_s particle_steps_per_s peak_m peak_time_s
+# residual_m max_energy_error eroded) is also written to OUT/rows.txt, so that a study spread
+# over machines can carry the rows of runs it no longer has: the rows of each EARLIER_ROWS file
+# (lines starting with # are comments) join the table unless OUT has a run of the same name.
 set -eu
 out=${1:-out}
+[ $# -gt 0 ] && shift
 num() { sed -n "s/.*\"$2\": *\([-0-9.eE+]*\).*/\1/p" "$1"; }
 rows=$(mktemp)
 trap 'rm -f "$rows"' EXIT
@@ -25,6 +33,15 @@ for s in "$out"/*/run/summary.json; do
         END { printf "%s %s %s %s %s %s %s %s %s %s\n", name, parts, steps, wall, pss, peak, tpeak, d, emax, ero }
     ' "$run/history.csv" >> "$rows"
 done
+for earlier in "$@"; do
+    [ -f "$earlier" ] || { echo "table.sh: $earlier: no such file of earlier rows" >&2; exit 2; }
+    grep -v '^#' "$earlier" | while read -r name rest; do
+        [ -n "$name" ] || continue
+        awk -v n="$name" '$1 == n { found = 1 } END { exit !found }' "$rows" || echo "$name $rest" >> "$rows"
+    done
+done
+{ echo "# name particles steps wall_s particle_steps_per_s peak_m peak_time_s residual_m max_energy_error eroded"
+  sort -k1,1 "$rows"; } > "$out/rows.txt"
 # Richardson from the three finest resolution runs: "ok P FINF H1 H2 H3 F1 F2 F3 W1 W2 W3" or
 # "no MESSAGE".
 rich=$(grep '_eta1.3_cfl0.3 ' "$rows" | sed 's/^dx\([0-9.]*\)_/\1 /' | sort -g | head -3 | awk '
@@ -45,30 +62,28 @@ rich=$(grep '_eta1.3_cfl0.3 ' "$rows" | sed 's/^dx\([0-9.]*\)_/\1 /' | sort -g |
         c = (f[1] - f[2]) / (h[1]^p - h[2]^p); finf = f[1] - c * h[1]^p;
         printf "ok %.17g %.17g %s %s %s %s %s %s %s %s %s\n", p, finf, h[1], h[2], h[3], f[1], f[2], f[3], w[1], w[2], w[3];
     }')
-set -- $rich
-finf=none
-[ "$1" = ok ] && finf=$3
+read -r status p finf h1 h2 h3 f1 f2 f3 w1 w2 w3 <<< "$rich"
+[ "$status" = ok ] || finf=none
 echo "| case | particles | steps | wall (s) | particle-steps/s | peak (mm) | time to peak (ms) | residual at end (mm) | eroded at end | energy error | peak error vs reference |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|"
 same='^dx[0-9.]+_eta[0-9.]+_cfl[0-9.]+(_quarter|_corrected)?$'
 sort -k1,1 "$rows" | awk -v finf="$finf" -v same="$same" '{
     err = (finf == "none") ? "-" : ($1 !~ same) ? "(other model)" : sprintf("%+.1f %%", 100 * ($6 - finf) / finf);
     printf "| %s | %d | %d | %.1f | %.3g | %.2f | %.2f | %.2f | %s | %.1e | %s |\n", $1, $2, $3, $4, $5, 1e3*$6, 1e3*$7, 1e3*$8, $10, $9, err }'
-if [ "$1" = ok ]; then
+if [ "$status" = ok ]; then
     printf '\nRichardson from dx = %s, %s, %s m: observed order p = %.2f, extrapolated peak %.2f mm.\n\n' \
-        "$4" "$5" "$6" "$2" "$(awk -v f="$3" 'BEGIN { print 1e3 * f }')"
+        "$h1" "$h2" "$h3" "$p" "$(awk -v f="$finf" 'BEGIN { print 1e3 * f }')"
     echo "| dx (m) | peak (mm) | error vs extrapolation | wall (s) |"
     echo "|---|---|---|---|"
-    for k in 3 2 1; do
-        h=$(eval echo "\${$((3 + k))}"); f=$(eval echo "\${$((6 + k))}"); w=$(eval echo "\${$((9 + k))}")
-        awk -v h="$h" -v f="$f" -v w="$w" -v finf="$finf" \
-            'BEGIN { printf "| %s | %.2f | %+.1f %% | %.1f |\n", h, 1e3*f, 100*(f-finf)/finf, w }'
+    # Coarsest first.
+    for run in "$h3 $f3 $w3" "$h2 $f2 $w2" "$h1 $f1 $w1"; do
+        awk -v run="$run" -v finf="$finf" 'BEGIN { split(run, r, " ")
+            printf "| %s | %.2f | %+.1f %% | %.1f |\n", r[1], 1e3*r[2], 100*(r[2]-finf)/finf, r[3] }'
     done
     { echo "case,wall_s,peak_m,error"
       sort -k1,1 "$rows" | awk -v finf="$finf" -v same="$same" '$1 ~ same { printf "%s,%s,%s,%.6g\n", $1, $4, $6, ($6 - finf) / finf }'
     } > "$out/pareto.csv"
 else
-    shift
-    printf '\n%s\n' "$*"
+    printf '\n%s\n' "${rich#no }"
     rm -f "$out/pareto.csv"
 fi
