@@ -178,22 +178,6 @@ fn block_values(block: &[f64; 3]) -> (f64, f64) {
     (m - h, m + h)
 }
 
-/// Eigenvalues in ascending order in closed form (no iteration), for the per-particle hot loops:
-/// see [`Split`]. Within a few ulps of `|t|` of nalgebra's, repeated eigenvalues included.
-pub fn principal_values_closed(t: &Sym6) -> [f64; 3] {
-    if t[3] == 0.0 && t[4] == 0.0 && t[5] == 0.0 {
-        let mut v = [t[0], t[1], t[2]];
-        v.sort_by(|a, b| a.total_cmp(b));
-        return v;
-    }
-    let size = t.iter().fold(0.0f64, |a, b| a.max(b.abs()));
-    let s = split(t, size);
-    let (lo, hi) = block_values(&s.block);
-    let mut v = [s.apart, lo, hi].map(|x| (x + s.mean) * size);
-    v.sort_by(|a, b| a.total_cmp(b));
-    v
-}
-
 /// `k (x (x) y + y (x) x) / 2` added to `out` (`k x (x) x` when `x = y`).
 fn add_dyad(out: &mut Sym6, k: f64, x: &[f64; 3], y: &[f64; 3]) {
     out[0] += k * x[0] * y[0];
@@ -252,6 +236,22 @@ pub fn scale(a: &Sym6, s: f64) -> Sym6 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The eigenvalues of [`Split`] (the closed form [`tensile_part`] is built on), ascending,
+    /// to check it against nalgebra's.
+    fn principal_values_closed(t: &Sym6) -> [f64; 3] {
+        if t[3] == 0.0 && t[4] == 0.0 && t[5] == 0.0 {
+            let mut v = [t[0], t[1], t[2]];
+            v.sort_by(|a, b| a.total_cmp(b));
+            return v;
+        }
+        let size = t.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+        let s = split(t, size);
+        let (lo, hi) = block_values(&s.block);
+        let mut v = [s.apart, lo, hi].map(|x| (x + s.mean) * size);
+        v.sort_by(|a, b| a.total_cmp(b));
+        v
+    }
 
     #[test]
     fn repeated_eigenvalues_are_exact() {

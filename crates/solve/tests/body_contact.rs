@@ -14,6 +14,7 @@ const V0: f64 = 1.0;
 
 fn scene_text(interaction: &str, dx: f64, alpha: f64) -> String {
     let w = 3.0 * dx;
+    let planes = channel_planes(w);
     format!(
         r#"
 [model]
@@ -36,23 +37,7 @@ shape = {{ type = "box", min = [-{L}, 0.0, 0.0], max = [0.0, {w}, {w}] }}
 [[bodies]]
 material = "bar"
 shape = {{ type = "box", min = [0.0, 0.0, 0.0], max = [{L}, {w}, {w}] }}
-[[symmetry_planes]]
-axis = "y"
-at = 0.0
-keep = "positive"
-[[symmetry_planes]]
-axis = "y"
-at = {w}
-keep = "negative"
-[[symmetry_planes]]
-axis = "z"
-at = 0.0
-keep = "positive"
-[[symmetry_planes]]
-axis = "z"
-at = {w}
-keep = "negative"
-"#
+{planes}"#
     )
 }
 

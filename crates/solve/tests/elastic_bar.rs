@@ -8,6 +8,7 @@ use rcsph_solve::run::Solver;
 
 fn scene_text(dx: f64, n_cross: usize, end: f64) -> String {
     let w = dx * n_cross as f64;
+    let planes = channel_planes(w);
     format!(
         r#"
 [model]
@@ -25,23 +26,7 @@ poisson_ratio = 0.17
 min = [-1.0, -1.0, -1.0]
 max = [{clamp_max}, 1.0, 1.0]
 velocity = [1.0, 0.0, 0.0]
-[[symmetry_planes]]
-axis = "y"
-at = 0.0
-keep = "positive"
-[[symmetry_planes]]
-axis = "y"
-at = {w}
-keep = "negative"
-[[symmetry_planes]]
-axis = "z"
-at = 0.0
-keep = "positive"
-[[symmetry_planes]]
-axis = "z"
-at = {w}
-keep = "negative"
-"#,
+{planes}"#,
         clamp_max = 3.0 * dx
     )
 }

@@ -11,6 +11,22 @@ pub fn scene(toml: &str) -> Scene {
     Scene::from_toml_str(toml, "test scene", &[]).unwrap_or_else(|e| panic!("{e}"))
 }
 
+/// Four symmetry planes, `y` and `z` at 0 and at `w`, around a bar along `x` of section
+/// `w x w`: its particles see mirror images on every side, a laterally confined (1-D strain) bar.
+pub fn channel_planes(w: f64) -> String {
+    let plane = |axis: &str, at: f64, keep: &str| {
+        format!("[[symmetry_planes]]\naxis = \"{axis}\"\nat = {at:?}\nkeep = \"{keep}\"\n")
+    };
+    [
+        ("y", 0.0, "positive"),
+        ("y", w, "negative"),
+        ("z", 0.0, "positive"),
+        ("z", w, "negative"),
+    ]
+    .map(|(axis, at, keep)| plane(axis, at, keep))
+    .concat()
+}
+
 /// Cell centres of a lattice of spacing `dx` filling the box `[min, max]`.
 pub fn lattice(min: [f64; 3], max: [f64; 3], dx: f64) -> Vec<[f64; 3]> {
     let n = [0, 1, 2].map(|k| ((max[k] - min[k]) / dx).round() as usize);
