@@ -7,6 +7,7 @@
 #   make -C workflows/study impactor              rigid flat impactor against a steel one of particles
 #   make -C workflows/study corrected             25 and 16.7 mm with the corrected kernel gradient
 #   make -C workflows/study tensionoff elastic    25, 16.7, 12.5 mm without tension damage / elastic
+#   make -C workflows/study barcells              10 mm with composite instead of steel-only bar cells
 #   make -C workflows/study table                 out/table.md from every finished run
 #   make -C workflows/study table EARLIER=F       ... and the rows in F of runs out/ no longer has
 #   make -C workflows/study figures               history overlays, out/*.png, copied to docs/figures/study_*
@@ -33,7 +34,7 @@ DXS     ?= 0.025 0.0166666666666667 0.0125
 ETAS    ?= 1.2 1.5
 CFLS    ?= 0.1 0.5
 
-.PHONY: resolution eta cfl noerosion quarter impactor corrected tensionoff elastic table figures pareto tools
+.PHONY: resolution eta cfl noerosion quarter impactor corrected tensionoff elastic barcells table figures pareto tools
 .SECONDARY:
 .DELETE_ON_ERROR:
 
@@ -109,6 +110,25 @@ endef
 $(eval $(call boxcase,steelbox,))
 $(eval $(call boxcase,steelboxcontact,model.body_interaction="contact"))
 impactor: $(foreach c,rigidflat steelbox steelboxcontact,$(OUT)/$(call name,0.025,1.3,0.3)_$(c)/run/summary.json)
+
+# The 10 mm beam with its D13 bars drawn as 11 mm bars of the same E A, fy A and mass per
+# length (E, fy and density times (13/11)^2), to 20 ms: at 10 mm a D13 bar overfills its cell
+# (f = 1.33) and is a steel-only von Mises particle; an 11 mm one (f = 0.95) is a composite cell
+# whose steel carries stress along the bar (docs/model.md 9.14), as D13 is from 25 to 12.5 mm.
+BAR11 := $(OUT)/$(call name,0.01,1.3,0.3)_bar11
+$(OUT)/bar11.toml: $(SCENE)
+	@mkdir -p $(@D)
+	awk -v r="$$(awk 'BEGIN { printf "%.10f", (13 / 11) ^ 2 }')" ' \
+	  /^\[\[beam.bars\]\]/ { bar = 1 } /^\[/ && !/^\[\[beam.bars\]\]/ { bar = 0 } \
+	  bar && /^diameter/ { print "diameter = 0.011"; next } bar && /^material/ { print "material = \"bar13\""; next } \
+	  { print } \
+	  END { printf "\n[materials.bar13]\nmodel = \"von_mises\"\ndensity = %.6f\nyoungs_modulus = %.6e\npoisson_ratio = 0.3\nyield_stress = %.6e\n", 7850 * r, 202e9 * r, 366e6 * r }' $< > $@
+$(BAR11)/particles.bin: $(OUT)/bar11.toml | tools
+	@mkdir -p $(@D)
+	$(BIN)/rcsph-prep $< -o $@ --set numerics.dx=0.01 --set numerics.end_time=0.02 --set output.frame_every=0.0025 --set output.checkpoint_every=0.0025
+$(BAR11)/run/summary.json: $(BAR11)/particles.bin
+	$(ROOT)/workflows/solve-or-resume.sh $(BIN)/rcsph-solve $< $(BAR11)/run --threads $(THREADS) --quiet
+barcells: $(BAR11)/run/summary.json
 
 resolution: $(foreach c,$(RES_CASES),$(OUT)/$(c)/run/summary.json)
 noerosion: $(foreach c,$(NOERO_CASES),$(OUT)/$(c)/run/summary.json)
