@@ -141,7 +141,8 @@ tensionoff: $(foreach c,$(TOFF_CASES),$(OUT)/$(c)/run/summary.json)
 elastic: $(foreach c,$(ELASTIC_CASES),$(OUT)/$(c)/run/summary.json)
 
 # EARLIER: files of rows (table.sh's OUT/rows.txt) of runs made elsewhere, e.g. the committed
-# ../../docs/figures/study_rows.txt, so that a study can grow by one resolution at a time.
+# ../../docs/figures/study_rows_2026-12-13.txt (or the study_rows.txt that `pareto` copies
+# there), so that a study can grow by one resolution at a time.
 EARLIER ?=
 table:
 	./table.sh $(OUT) $(EARLIER) > $(OUT)/table.md
