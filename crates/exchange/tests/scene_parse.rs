@@ -51,3 +51,21 @@ fn errors_name_key_and_value() {
         assert_eq!(e.key, key, "{e}");
     }
 }
+
+#[test]
+fn crack_closure_by_opening_needs_the_crack_reading() {
+    let with = |extra: &[&str]| {
+        let sets: Vec<String> = extra.iter().map(|s| s.to_string()).collect();
+        Scene::from_file(&k2000(), &sets)
+    };
+    let s = with(&["model.crack_closure=opening"]).unwrap();
+    assert_eq!(
+        s.model.crack_closure,
+        rcsph_exchange::scene::CrackClosure::Opening
+    );
+    let e = with(&["model.crack_closure=opening", "model.tension_damage=scalar"]).unwrap_err();
+    assert_eq!(e.key, "model.crack_closure", "{e}");
+    assert!(e.to_string().contains("\"crack\""), "{e}");
+    let e = with(&["model.crack_closure=later"]).unwrap_err();
+    assert_eq!(e.key, "model.crack_closure", "{e}");
+}

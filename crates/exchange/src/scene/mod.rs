@@ -110,6 +110,21 @@ pub enum TensionDamage {
     Crack,
 }
 
+/// When a crack of the crack reading (`tension_damage = "crack"`) carries compression again.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum CrackClosure {
+    /// As soon as the strain across it decreases: the opening is a plastic strain that is never
+    /// given back, so any unloading of an open crack is stiff compression (the reading until
+    /// 2026-12-19).
+    #[default]
+    Immediate,
+    /// Once its opening is taken back: the opening strain across each cracked direction is
+    /// kept, and a compressive normal stress closes the crack at zero stress until that opening
+    /// is used up (docs/model.md 9.15).
+    Opening,
+}
+
 /// How particles of different bodies (the beam, each `[[bodies]]` entry) act on each other.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
@@ -143,6 +158,8 @@ pub struct Model {
     pub cap: bool,
     pub compression_damage: bool,
     pub tension_damage: TensionDamage,
+    /// When a crack of the crack reading carries compression again.
+    pub crack_closure: CrackClosure,
     /// XSPH average velocity for rebar particles (paper Eq. 22).
     pub average_velocity: bool,
     /// Its constant psi.
@@ -176,6 +193,7 @@ impl Default for Model {
             cap: true,
             compression_damage: true,
             tension_damage: TensionDamage::Crack,
+            crack_closure: CrackClosure::Immediate,
             average_velocity: true,
             psi: 0.3,
             erosion: false,

@@ -6,7 +6,10 @@
 //! spells it: `beam.bars[0].z`), the value and the valid range. Checks that need the lattice
 //! itself (bars sharing particles, particles on a symmetry plane) live in `rcsph-prep`.
 
-use super::{load::SceneError, Beam, Body, MaterialSpec, Scene, Shape, Side, SupportShape};
+use super::{
+    load::SceneError, Beam, Body, CrackClosure, MaterialSpec, Scene, Shape, Side, SupportShape,
+    TensionDamage,
+};
 
 /// More particles than this is almost surely a typo in `numerics.dx` (and would exhaust memory).
 pub const MAX_PARTICLES: f64 = 5.0e7;
@@ -175,6 +178,14 @@ impl Checker<'_> {
             m.artificial_stress_epsilon,
         )?;
         self.positive("model.artificial_stress_n", m.artificial_stress_n)?;
+        if m.crack_closure == CrackClosure::Opening && m.tension_damage != TensionDamage::Crack {
+            return Err(self.err(
+                "model.crack_closure",
+                "\"opening\"",
+                "\"opening\" tracks the cracks of model.tension_damage = \"crack\"; with another \
+                 reading use \"immediate\" (the default)",
+            ));
+        }
         if let Some(axis) = m.plane_strain {
             let planes = self.scene.symmetry_planes.iter().filter(|p| p.axis == axis);
             let sides: Vec<_> = planes.map(|p| p.keep).collect();

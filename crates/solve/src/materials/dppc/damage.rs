@@ -63,6 +63,9 @@ pub struct Tension {
     /// `2 G_f / st`: `eps_crc` times the particle size.
     pub crack_band: f64,
     pub reading: Reading,
+    /// The crack reading keeps each crack's opening strain and closes it before the crack
+    /// carries compression ([`Self::cut`]); `new` leaves it off.
+    pub track_opening: bool,
 }
 
 impl Tension {
@@ -72,6 +75,7 @@ impl Tension {
             eps_0: st / youngs_modulus,
             crack_band: 2.0 * fracture_energy / st,
             reading,
+            track_opening: false,
         }
     }
 
@@ -181,13 +185,42 @@ impl Tension {
     /// Poisson share of the cut instead of building compression from the cone's dilatancy.
     /// `frame` is the principal frame of the strain (`principal_frame(strain).1`), computed
     /// once per step by the caller, which cuts several times in a step.
-    pub fn cut(&self, d: &[f64], sigma: &Sym6, frame: &Matrix3<f64>, lambda: f64, mu: f64) -> Sym6 {
+    ///
+    /// With `opening` (the ranked opening strains of [`Self::track_opening`]) each cut's
+    /// `dlambda` is added to its direction's opening, and a cracked direction whose normal
+    /// stress is compressive while it is open closes first: the same flow with `dlambda < 0`
+    /// brings `sigma_nn` back to 0 (dissipating `sigma_nn dlambda >= 0`) until the opening is
+    /// used up, so an open crack carries no compression and a closed one carries it as intact
+    /// concrete. Without it the opening is never given back: any unloading of a crack is stiff
+    /// compression at once.
+    pub fn cut(
+        &self,
+        d: &[f64],
+        sigma: &Sym6,
+        frame: &Matrix3<f64>,
+        lambda: f64,
+        mu: f64,
+        mut opening: Option<&mut [f64]>,
+    ) -> Sym6 {
         let mut m = to_matrix(sigma);
+        let stiff = lambda + 2.0 * mu;
         for c in (0..3).rev() {
-            if let Some(excess) = self.excess(d[2 - c], &m, frame, c) {
-                let n = frame.column(c);
-                let dl = excess / (lambda + 2.0 * mu);
-                m -= Matrix3::identity() * (lambda * dl) + n * n.transpose() * (2.0 * mu * dl);
+            let rank = 2 - c;
+            if d[rank] <= 0.0 {
+                continue;
+            }
+            let n = frame.column(c);
+            let snn = (n.transpose() * m * n)[0];
+            let excess = snn - self.st * (1.0 - d[rank]);
+            let dl = match opening.as_deref() {
+                _ if excess > 0.0 => excess / stiff,
+                // An open crack under compression closes first.
+                Some(o) if o[rank] > 0.0 && snn < 0.0 => (snn / stiff).max(-o[rank]),
+                _ => continue,
+            };
+            m -= Matrix3::identity() * (lambda * dl) + n * n.transpose() * (2.0 * mu * dl);
+            if let Some(o) = opening.as_deref_mut() {
+                o[rank] = (o[rank] + dl).max(0.0);
             }
         }
         from_matrix(&m)

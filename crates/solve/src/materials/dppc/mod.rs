@@ -11,6 +11,7 @@
 //! | next | `cap` | `eps_v^p`, volumetric plastic strain `tr(eps^p)` (cone dilatancy + cap compaction) |
 //! | next | `cap` and `compression_damage` | `D`, compressive damage |
 //! | next 3 | `tension_damage` not `off` | `d_1, d_2, d_3`, strength lost by rank of principal strain |
+//! | next 3 | `crack` reading, `crack_closure = "opening"` | crack opening strains by the same rank |
 //! | last | any damage | flags: 1 cracked, 2 crushed, 8 cap has yielded (damage onset) |
 //!
 //! The state is the history: `update` recomputes the Cauchy stress from `sigma_bar` and the
@@ -30,7 +31,7 @@ use cone::Cone;
 use damage::{Compression, Reading, Tension};
 use nalgebra::Matrix3;
 use rcsph_exchange::frame::flag;
-use rcsph_exchange::scene::{Model, TensionDamage};
+use rcsph_exchange::scene::{CrackClosure, Model, TensionDamage};
 use rcsph_exchange::tensor::{deviator, j2, max_principal, trace, Sym6};
 
 /// Internal flag: the cap has yielded once, so compressive damage accumulates.
@@ -58,6 +59,9 @@ pub struct Switches {
     pub cap: bool,
     pub compression_damage: bool,
     pub tension: Option<Reading>,
+    /// The crack reading keeps each crack's opening, and a crack carries compression only once
+    /// that is taken back (`model.crack_closure = "opening"`).
+    pub track_opening: bool,
 }
 
 impl Switches {
@@ -73,6 +77,8 @@ impl Switches {
             cap: m.cap,
             compression_damage: m.compression_damage,
             tension,
+            track_opening: tension == Some(Reading::Crack)
+                && m.crack_closure == CrackClosure::Opening,
         }
     }
     /// The plain Drucker-Prager cone.
@@ -81,6 +87,7 @@ impl Switches {
             cap: false,
             compression_damage: false,
             tension: None,
+            track_opening: false,
         }
     }
 }
@@ -101,6 +108,7 @@ struct Layout {
     eps_v_p: Option<usize>,
     damage_c: Option<usize>,
     damage_t: Option<usize>,
+    opening: Option<usize>,
     flags: Option<usize>,
 }
 
@@ -138,9 +146,10 @@ impl Dppc {
         let cap = sw.cap.then(|| Cap::new(sc, p.cap_factor, p.cap_initial));
         let compression =
             (sw.cap && sw.compression_damage).then(|| Compression::new(p.youngs_modulus, sc));
-        let tension = sw
-            .tension
-            .map(|r| Tension::new(p.youngs_modulus, p.tensile_strength, p.fracture_energy, r));
+        let tension = sw.tension.map(|r| Tension {
+            track_opening: sw.track_opening && r == Reading::Crack,
+            ..Tension::new(p.youngs_modulus, p.tensile_strength, p.fracture_energy, r)
+        });
         let mut next = KAPPA + 1;
         let mut slot = |present: bool, n: usize| {
             present.then(|| {
@@ -151,12 +160,14 @@ impl Dppc {
         let eps_v_p = slot(cap.is_some(), 1);
         let damage_c = slot(compression.is_some(), 1);
         let damage_t = slot(tension.is_some(), 3);
+        let opening = slot(tension.is_some_and(|t| t.track_opening), 3);
         let flags = slot(compression.is_some() || tension.is_some(), 1);
         let layout = Layout {
             len: next,
             eps_v_p,
             damage_c,
             damage_t,
+            opening,
             flags,
         };
         Self {
@@ -216,8 +227,9 @@ impl Dppc {
         d: &[f64; 3],
         frame: &Matrix3<f64>,
         c: &mut Corrected,
+        mut opening: Option<&mut [f64]>,
     ) -> bool {
-        let cut = |s: &Sym6| t.cut(d, s, frame, self.lambda, self.mu);
+        let mut cut = |s: &Sym6| t.cut(d, s, frame, self.lambda, self.mu, opening.as_deref_mut());
         let mut sb = cut(&c.sigma_bar);
         for _ in 0..CRACK_PASSES {
             let cc = self.correct(&sb, c.kappa, c.eps_v_p);
@@ -425,7 +437,8 @@ impl Material for Dppc {
                 // A particle that cracks in this very step has no frame yet.
                 let frame = crack_frame
                     .unwrap_or_else(|| rcsph_exchange::tensor::principal_frame(&step.strain).1);
-                if self.cut_in_turn(&t, &d, &frame, &mut c) {
+                let opening = self.layout.opening.map(|o| &mut h[o..o + 3]);
+                if self.cut_in_turn(&t, &d, &frame, &mut c, opening) {
                     plastic = true;
                 }
                 h[SIGMA_BAR..SIGMA_BAR + 6].copy_from_slice(&c.sigma_bar);

@@ -27,6 +27,7 @@ fn all_on() -> Switches {
         cap: true,
         compression_damage: true,
         tension: Some(Reading::Scalar),
+        track_opening: false,
     }
 }
 
@@ -224,7 +225,8 @@ fn switched_off_parts_are_not_stored() {
         n(Switches {
             cap: true,
             compression_damage: true,
-            tension: None
+            tension: None,
+            track_opening: false,
         }),
         10
     );
@@ -236,6 +238,13 @@ fn switched_off_parts_are_not_stored() {
         11
     );
     assert_eq!(n(all_on()), 13);
+    // Tracked crack openings: three more, for the crack reading only.
+    let tracked = |reading| Switches {
+        track_opening: true,
+        ..with_reading(reading)
+    };
+    assert_eq!(n(tracked(Reading::Crack)), 16);
+    assert_eq!(n(tracked(Reading::Scalar)), 13);
     // Without the cap, hydrostatic compression stays elastic at any pressure.
     let m = Dppc::new(&k2000(), &Switches::cone_only());
     let c = m.correct(&[-1e9, -1e9, -1e9, 0.0, 0.0, 0.0], 0.0, 0.0);
@@ -448,8 +457,17 @@ fn confined_crack_stores_no_more_than_its_work_in_the_scalar_and_crack_readings(
 /// compressive-side returns of cracked particles do (pinned, docs/validation.md).
 #[test]
 fn no_step_of_a_random_walk_dissipates_negatively_in_the_scalar_and_crack_readings() {
-    for reading in [Reading::Scalar, Reading::Crack, Reading::Orthotropic] {
-        let m = Dppc::new(&k2000(), &with_reading(reading));
+    for (reading, track_opening) in [
+        (Reading::Scalar, false),
+        (Reading::Crack, false),
+        (Reading::Crack, true),
+        (Reading::Orthotropic, false),
+    ] {
+        let sw = Switches {
+            track_opening,
+            ..with_reading(reading)
+        };
+        let m = Dppc::new(&k2000(), &sw);
         let mut h = vec![0.0; m.history_len()];
         let (mut s, mut strain) = ([0.0; 6], [0.0; 6]);
         let mut rng = Lcg(3);
@@ -485,11 +503,86 @@ fn no_step_of_a_random_walk_dissipates_negatively_in_the_scalar_and_crack_readin
                 "{reading:?}: the known defect is gone: {negative}"
             );
         } else {
-            assert!(negative > -1e-9 * work, "{reading:?}: {negative} of {work}");
+            // With tracked openings a crack that closes and a cone return in the same step are
+            // both read at the step's end stress: measured -4e-8 of the work over the walk.
+            let tol = if track_opening { 1e-7 } else { 1e-9 };
+            assert!(
+                negative > -tol * work,
+                "{reading:?} (track_opening {track_opening}): {negative} of {work}"
+            );
             assert!(
                 (work - stored - dissipated).abs() < 1e-2 * work,
                 "{reading:?}: work {work}, stored {stored}, dissipated {dissipated}"
             );
         }
     }
+}
+
+/// `model.crack_closure = "opening"` (docs/model.md 9.15): a crack opened in uniaxial strain
+/// (lateral strains held at zero) and then unloaded carries no compression while it is still
+/// open, where the crack reading without it is in stiff compression as soon as the strain
+/// decreases; once the strain has come back past the opening both carry compression as intact
+/// concrete. Along the way no step dissipates negatively and stress work = stored + dissipated.
+#[test]
+fn an_open_crack_carries_no_compression_until_its_opening_is_taken_back() {
+    let m_of = |track_opening| {
+        let sw = Switches {
+            track_opening,
+            ..with_reading(Reading::Crack)
+        };
+        Dppc::new(&k2000(), &sw)
+    };
+    // (stress at the half-way point of the unloading, at the end, work, stored + dissipated,
+    // most negative step)
+    let run = |m: &Dppc| {
+        let mut h = vec![0.0; m.history_len()];
+        let (mut s, mut strain) = ([0.0; 6], [0.0; 6]);
+        let (mut work, mut dissipated, mut negative) = (0.0, 0.0, 0.0f64);
+        let mut half = [0.0; 6];
+        let n = 3000;
+        // Open to 6e-3 (eps_crc = 3.2e-3 at dx = 10 mm: fully cracked), back to 3e-3, then on to
+        // -1e-3.
+        for i in 0..3 * n {
+            let de = if i < n { 6e-3 } else { -3.5e-3 } / n as f64;
+            let deps = [de, 0.0, 0.0, 0.0, 0.0, 0.0];
+            strain[0] += de;
+            let s0 = s;
+            let d = m.update(&mut s, &mut h, &step(deps, strain));
+            dissipated += d;
+            negative = negative.min(d);
+            work += 0.5 * (s0[0] + s[0]) * de;
+            if i == n + n * 6 / 7 {
+                half = s;
+            }
+        }
+        (
+            half,
+            s,
+            work,
+            m.stored_energy(&s, &h) + dissipated,
+            negative,
+        )
+    };
+    let (open_half, open_end, w, sd, neg) = run(&m_of(true));
+    let (imm_half, imm_end, wi, sdi, negi) = run(&m_of(false));
+    // Half-way back (strain 3e-3) the tracked crack is still open: no normal stress.
+    assert!(
+        open_half[0].abs() < 1e-6 * ST,
+        "open crack at 3e-3: {open_half:?}"
+    );
+    // Without tracking the same point is in compression of tens of MPa.
+    assert!(
+        imm_half[0] < -10e6,
+        "immediate closure at 3e-3: {imm_half:?}"
+    );
+    // At -1e-3 the crack has closed: compression as intact concrete, E-like.
+    assert!(open_end[0] < -10e6, "closed crack at -1e-3: {open_end:?}");
+    for (name, work, sd, neg) in [("opening", w, sd, neg), ("immediate", wi, sdi, negi)] {
+        assert!(neg > -1e-9 * work.abs(), "{name}: step dissipating {neg}");
+        assert!(
+            (work - sd).abs() < 1e-2 * work.abs(),
+            "{name}: work {work}, stored + dissipated {sd}"
+        );
+    }
+    assert!(imm_end[0] < -10e6, "closed crack at -1e-3: {imm_end:?}");
 }
