@@ -1,5 +1,6 @@
 //! The command line: `rcsph-post RUNDIR [--levels ..] [--frames ..]` and
-//! `rcsph-post compare RUN... -o FIG.png` and `rcsph-post pareto TABLE.csv -o FIG.png`. Parses, runs, prints what was written, and turns
+//! `rcsph-post compare RUN... -o FIG.png`, `rcsph-post pareto TABLE.csv -o FIG.png` and
+//! `rcsph-post sections RUN --at X1,X2 -o FILE.csv`. Parses, runs, prints what was written, and turns
 //! errors into a message on stderr and the exit status of [`PostError::exit_code`].
 
 use crate::compare::compare;
@@ -7,6 +8,7 @@ use crate::cracks::Levels;
 use crate::error::PostError;
 use crate::pareto::pareto;
 use crate::pipeline::{post_run, FrameSelection, PostOptions};
+use crate::sections::{run_sections, to_csv, Stations};
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 
@@ -53,6 +55,21 @@ pub enum Command {
         #[arg(short = 'o', long = "output", required = true)]
         output: PathBuf,
     },
+    /// Axial force and bending moment across cross-sections x = const of the beam, split into
+    /// main bars and concrete, for each selected frame; writes FILE.csv.
+    Sections {
+        /// Run directory written by rcsph-solve.
+        run: PathBuf,
+        /// Initial x of the sections (m), a comma list; each is the nearest particle column.
+        #[arg(long, value_parser = Stations::parse, required = true)]
+        at: Stations,
+        /// Frames: all, last, or a comma list of times in seconds (nearest frame).
+        #[arg(long, value_parser = FrameSelection::parse, default_value = "all")]
+        frames: FrameSelection,
+        /// Output CSV.
+        #[arg(short = 'o', long = "output", required = true)]
+        output: PathBuf,
+    },
 }
 
 /// Runs the command line `args` (including the program name); returns the exit status.
@@ -88,6 +105,21 @@ fn execute(cli: Cli) -> Result<(), PostError> {
             let csv = pareto(&table, &output)?;
             println!("wrote {}", output.display());
             println!("wrote {}", csv.display());
+        }
+        (
+            Some(Command::Sections {
+                run,
+                at,
+                frames,
+                output,
+            }),
+            _,
+        ) => {
+            let run = crate::rundir::RunDir::open(&run)?;
+            let rows = run_sections(&run, &frames, &at.0)?;
+            rcsph_exchange::codec::write_atomic(&output, to_csv(&rows).as_bytes())
+                .map_err(|e| PostError::output(&output, e))?;
+            println!("wrote {} ({} sections)", output.display(), rows.len());
         }
         (None, Some(rundir)) => {
             let report = post_run(

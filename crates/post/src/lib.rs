@@ -6,6 +6,7 @@
 //!   CSV, VTU) and [`crackmap`] draws the side view;
 //! - [`plots`] draws the history plots, [`compare`] overlays several runs, [`pareto`] draws a
 //!   study's wall time against error with its Pareto front;
+//! - [`sections`] sums the stresses across cross-sections into axial force and moment;
 //! - [`pipeline`] runs it all for one run directory, [`cli`] is the command line;
 //! - [`font`] bundles the font the pictures use, [`error`] the two kinds of failure.
 
@@ -20,6 +21,7 @@ pub mod pareto;
 pub mod pipeline;
 pub mod plots;
 pub mod rundir;
+pub mod sections;
 pub mod vtk;
 
 pub use error::PostError;

@@ -157,6 +157,25 @@ fn run_name(root: &Path) -> String {
     }
 }
 
+/// Every frame's information (read and checked in time order) and the indices `sel` picks.
+fn frames_and_choice(run: &RunDir, sel: &FrameSelection) -> Result<(Vec<FrameInfo>, Vec<usize>)> {
+    let all: Vec<usize> = (0..run.frames.len()).collect();
+    let infos = map_frames(run, &all, |_, f| Ok(info(f)))?;
+    check_time_order(run, &infos)?;
+    let times: Vec<f64> = infos.iter().map(|i| i.time).collect();
+    let chosen = match sel {
+        FrameSelection::All => all,
+        FrameSelection::Times(t) => select_times(&times, t).map_err(PostError::Input)?,
+        FrameSelection::Last => vec![all.len() - 1],
+    };
+    Ok((infos, chosen))
+}
+
+/// The indices of the frames `sel` picks, in time order.
+pub fn selected_frames(run: &RunDir, sel: &FrameSelection) -> Result<Vec<usize>> {
+    frames_and_choice(run, sel).map(|(_, chosen)| chosen)
+}
+
 pub fn post_run(root: &Path, opts: &PostOptions) -> Result<PostReport> {
     let run = RunDir::open(root)?;
     let vtk_dir = run.vtk_dir();
@@ -175,13 +194,7 @@ pub fn post_run(root: &Path, opts: &PostOptions) -> Result<PostReport> {
             (infos, all.clone())
         }
         sel => {
-            let infos = map_frames(&run, &all, |_, f| Ok(info(f)))?;
-            check_time_order(&run, &infos)?;
-            let times: Vec<f64> = infos.iter().map(|i| i.time).collect();
-            let chosen = match sel {
-                FrameSelection::Times(t) => select_times(&times, t).map_err(PostError::Input)?,
-                _ => vec![all.len() - 1],
-            };
+            let (infos, chosen) = frames_and_choice(&run, sel)?;
             map_frames(&run, &chosen, |i, f| {
                 vtk::write_frame(f, i, levels, &vtk_dir).map(|_| ())
             })?;

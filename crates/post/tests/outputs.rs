@@ -243,3 +243,61 @@ fn compare_overlays_runs_and_tabulates_peaks() {
         assert!((v(4) - 250.0 * s).abs() < 1e-9, "{csv}");
     }
 }
+
+/// `rcsph-post sections`: the CSV's forces are the hand sums of the frame's sigma_xx over the
+/// chosen columns (each particle standing for dx^2), and a station off the beam exits 2 naming it.
+#[test]
+fn sections_sum_the_columns_stresses() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = dir.path().join("run");
+    let beam = Beam::SMALL;
+    write_run(&run, beam);
+    let csv = dir.path().join("sections.csv");
+    let (r, c) = (run.to_str().unwrap(), csv.to_str().unwrap());
+    run_ok(&[
+        "sections",
+        r,
+        "--at",
+        "0.0,0.052",
+        "--frames",
+        "last",
+        "-o",
+        c,
+    ]);
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|&h| h == name).unwrap();
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| {
+            l.split(',')
+                .map(|v| v.parse().unwrap_or(f64::NAN))
+                .collect()
+        })
+        .collect();
+    assert_eq!(rows.len(), 2);
+    let frame = beam.frame(FRAME_TIMES.len() - 1);
+    let a = beam.dx * beam.dx;
+    for (row, x) in rows.iter().zip([0.005, 0.055]) {
+        let members: Vec<usize> = (0..beam.len())
+            .filter(|&p| (beam.initial(p)[0] - x).abs() < 1e-9)
+            .collect();
+        let n: f64 = members.iter().map(|&p| frame.stress[p][0] * a).sum();
+        let bars: f64 = members
+            .iter()
+            .filter(|&&p| beam.tag(p) == rcsph_exchange::Tag::MainBar as u8)
+            .map(|&p| frame.stress[p][0] * a)
+            .sum();
+        assert!((row[col("x_m")] - x).abs() < 1e-12, "{row:?}");
+        assert_eq!(row[col("particles")] as usize, beam.ny * beam.nz);
+        assert!(
+            (row[col("axial_n")] - n).abs() < 1e-9 * n.abs(),
+            "{row:?} vs {n}"
+        );
+        assert!((row[col("bar_force_n")] - bars).abs() < 1e-9 * bars.abs());
+        assert_eq!(row[col("time_s")], FRAME_TIMES[4]);
+    }
+    let o = post(&["sections", r, "--at", "3.0", "-o", c]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("x = 3"), "{}", stderr(&o));
+}
