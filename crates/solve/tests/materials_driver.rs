@@ -19,6 +19,7 @@ fn example_paths_run_and_show_their_physics() {
         "uniaxial_compression.toml",
         "uniaxial_tension.toml",
         "hydrostatic_compression.toml",
+        "turning_crack.toml",
     ] {
         let mut config = load(&example(name)).unwrap();
         let steps: usize = config.segments.iter().map(|s| s.steps).sum();
@@ -57,6 +58,14 @@ fn example_paths_run_and_show_their_physics() {
                 assert!(rows.last().unwrap().stress[0].abs() < 1e-6 * S800_ST);
                 let g = rows.last().unwrap().dissipated * config.dx;
                 assert!((g / 50.0 - 1.0).abs() < 0.02, "{g}");
+            }
+            "turning_crack.toml" => {
+                // Tensile in every direction, compressed beyond sc (docs/model.md 9.16).
+                let last = rows.last().unwrap();
+                let eps = rcsph_exchange::tensor::principal_values(&last.strain);
+                let sig = rcsph_exchange::tensor::principal_values(&last.stress);
+                assert!(eps[0] > 0.99e-4, "{eps:?}");
+                assert!(sig[0] < -K2000_SC, "{sig:?}");
             }
             _ => {
                 let last = rows.last().unwrap();

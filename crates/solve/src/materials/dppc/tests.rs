@@ -2,7 +2,7 @@
 
 use super::*;
 use nalgebra::Matrix3;
-use rcsph_exchange::tensor::{ddot, principal_values};
+use rcsph_exchange::tensor::{ddot, principal_frame, principal_values, to_matrix};
 
 const SC: f64 = 31.68e6;
 const ST: f64 = 3.16e6;
@@ -585,4 +585,108 @@ fn an_open_crack_carries_no_compression_until_its_opening_is_taken_back() {
         );
     }
     assert!(imm_end[0] < -10e6, "closed crack at -1e-3: {imm_end:?}");
+}
+
+/// The crack reading's known defect (docs/model.md 9.16; pinned, like the orthotropic
+/// reading's negative dissipation): its openings are plastic strains left where they were made
+/// while the cuts act in the current principal frame of the strain. A crack opened by a strain
+/// of 1 % along x (1e-4 across it, below cracking), then the same principal strains turned by 15
+/// degrees about y (every principal strain stays at 1e-4 or more, tensile throughout): the
+/// turned-away opening is strain the concrete no longer has, so the turn loads the cracked
+/// concrete elastically, to a principal compression beyond the compressive strength, with a
+/// shear in the strain frame that no cut sees. So do the immediate closure (the default),
+/// which also puts a compression across the crack itself, and the ranked opening of
+/// `crack_closure = "opening"`, which closes that one (its opening is kept by rank) but not
+/// the rest. Work = stored + dissipated and no step negative in both: the energy is stored,
+/// not made.
+#[test]
+fn a_turning_strain_frame_loads_cracked_concrete_that_every_principal_strain_stretches() {
+    let (a, b, theta) = (1e-2, 1e-4, 15f64.to_radians());
+    let (sn, cs) = theta.sin_cos();
+    let opened = [a, b, b, 0.0, 0.0, 0.0];
+    let turned = [
+        a * cs * cs + b * sn * sn,
+        b,
+        a * sn * sn + b * cs * cs,
+        0.0,
+        0.0,
+        (a - b) * sn * cs,
+    ];
+    for track_opening in [false, true] {
+        let sw = Switches {
+            track_opening,
+            ..with_reading(Reading::Crack)
+        };
+        let m = Dppc::new(&k2000(), &sw);
+        let mut h = vec![0.0; m.history_len()];
+        let (mut s, mut strain) = ([0.0; 6], [0.0f64; 6]);
+        let (mut work, mut dissipated, mut negative) = (0.0, 0.0, 0.0f64);
+        let mut least_strain = f64::INFINITY;
+        let n = 500;
+        for i in 0..2 * n {
+            let (from, to) = if i < n {
+                ([0.0; 6], opened)
+            } else {
+                (opened, turned)
+            };
+            let deps = [0, 1, 2, 3, 4, 5].map(|k| (to[k] - from[k]) / n as f64);
+            for k in 0..6 {
+                strain[k] += deps[k];
+            }
+            let s0 = s;
+            let d = m.update(&mut s, &mut h, &step(deps, strain));
+            dissipated += d;
+            negative = negative.min(d);
+            let mid = [0, 1, 2, 3, 4, 5].map(|k| 0.5 * (s0[k] + s[k]));
+            work += ddot(&mid, &deps);
+            if i >= n {
+                least_strain = least_strain.min(principal_values(&strain)[0]);
+            }
+        }
+        let least = principal_values(&s)[0];
+        let (_, v) = principal_frame(&strain);
+        let sf = v.transpose() * to_matrix(&s) * v;
+        let shear = sf[(0, 1)].abs().max(sf[(0, 2)].abs()).max(sf[(1, 2)].abs());
+        let across = sf[(2, 2)];
+        let stored = m.stored_energy(&s, &h);
+        println!(
+            "track_opening {track_opening}: least principal strain {least_strain:e}, stress \
+             {s:?}: least principal {least:e}, shear in the strain frame {shear:e}, normal \
+             across the crack {across:e}; work {work:e}, stored {stored:e}, dissipated \
+             {dissipated:e}, most negative step {negative:e}"
+        );
+        assert!(
+            least_strain >= b * (1.0 - 1e-9),
+            "the path stays tensile: {least_strain:e}"
+        );
+        // Measured -35.3 / -32.9 MPa and 21.3 / 18.6 MPa (immediate / opening); across the
+        // crack -7.7 MPa and 0.
+        assert!(
+            least < -SC,
+            "{track_opening}: least principal stress {least:e}"
+        );
+        assert!(
+            shear > 2.0 * ST,
+            "{track_opening}: shear in the strain frame {shear:e}"
+        );
+        if track_opening {
+            assert!(
+                across.abs() < 1e-6 * ST,
+                "opening: across the crack {across:e}"
+            );
+        } else {
+            assert!(
+                across < -ST,
+                "immediate: normal stress across the crack {across:e}"
+            );
+        }
+        assert!(
+            (work - stored - dissipated).abs() < 1e-2 * work,
+            "{track_opening}: work {work}, stored {stored}, dissipated {dissipated}"
+        );
+        assert!(
+            negative > -1e-9 * work,
+            "{track_opening}: step dissipating {negative}"
+        );
+    }
 }
