@@ -2,8 +2,9 @@
 //! physical sanity, and an interrupted run picked up where it stopped.
 
 use rcsph_e2e::*;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::Command;
+use std::sync::OnceLock;
 
 fn make_quick(out: &Path, extra: &[&str]) -> std::process::ExitStatus {
     let bin = tool("rcsph-solve").parent().unwrap().to_path_buf();
@@ -19,6 +20,20 @@ fn make_quick(out: &Path, extra: &[&str]) -> std::process::ExitStatus {
         .arg("tools")
         .status()
         .expect("run make")
+}
+
+/// The output folder of one `make quick` (the README's main command, 25 mm, 40 ms), run once
+/// for every test of this file that reads it: the end-to-end checks, the dissipation's history
+/// and the bars at 20 ms. Tests that ask while it runs wait for it.
+fn quick_out() -> &'static Path {
+    static OUT: OnceLock<PathBuf> = OnceLock::new();
+    OUT.get_or_init(|| {
+        let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join("pipeline-quick");
+        let _ = std::fs::remove_dir_all(&out);
+        std::fs::create_dir_all(&out).unwrap();
+        assert!(make_quick(&out, &[]).success(), "make quick failed");
+        out
+    })
 }
 
 #[test]
@@ -40,9 +55,8 @@ fn k2000_energy_balance_estimates_for_the_assumed_section() {
 /// Issue 6: the quick workflow end to end, checked for physics rather than exact numbers.
 #[test]
 fn quick_workflow_runs_end_to_end_and_balances() {
-    let out = tempfile::tempdir().unwrap();
-    assert!(make_quick(out.path(), &[]).success(), "make quick failed");
-    let run = out.path().join("quick/run");
+    let out = quick_out();
+    let run = out.join("quick/run");
     for f in [
         "history.csv",
         "summary.json",
@@ -128,7 +142,7 @@ fn quick_workflow_runs_end_to_end_and_balances() {
     let f_sup = column(&run, "support_force_n");
     let set: rcsph_exchange::ParticleSet = rcsph_exchange::codec::read_file(
         rcsph_exchange::FileKind::ParticleSet,
-        &out.path().join("quick/particles.bin"),
+        &out.join("quick/particles.bin"),
     )
     .unwrap();
     let m_imp = p_imp[0] / v_imp[0]; // the impactor's share in this symmetry model
@@ -169,14 +183,15 @@ fn quick_workflow_runs_end_to_end_and_balances() {
 }
 
 /// Issue 6: SIGKILL the solver mid-run, run the workflow again, get the uninterrupted history.
+/// The uninterrupted run is the quick run itself (40 ms, a checkpoint every 10 ms): a run to
+/// 10 ms with a checkpoint every millisecond, killed and resumed, must give its first 10 ms row
+/// for row, so neither the end time nor the checkpoints change a bit of the history.
 #[test]
 fn killed_run_resumes_to_the_same_history() {
     let settings = [
         "QUICK_END=0.01",
         "QUICK_EXTRA=output.checkpoint_every=0.001",
     ];
-    let whole = tempfile::tempdir().unwrap();
-    assert!(make_quick(whole.path(), &settings).success());
 
     let cut = tempfile::tempdir().unwrap();
     let bin = tool("rcsph-solve").parent().unwrap().to_path_buf();
@@ -217,20 +232,34 @@ fn killed_run_resumes_to_the_same_history() {
         make_quick(cut.path(), &settings).success(),
         "resuming make failed"
     );
-    let a = std::fs::read(whole.path().join("quick/run/history.csv")).unwrap();
-    let b = std::fs::read(cut.path().join("quick/run/history.csv")).unwrap();
-    assert!(a == b, "resumed history differs from the uninterrupted one");
+    let a = std::fs::read_to_string(quick_out().join("quick/run/history.csv")).unwrap();
+    let b = std::fs::read_to_string(cut.path().join("quick/run/history.csv")).unwrap();
+    let rows = b.lines().count();
+    assert!(rows > 100, "{rows} rows");
+    let first: Vec<&str> = a.lines().take(rows).collect();
+    let resumed: Vec<&str> = b.lines().collect();
+    assert!(
+        first == resumed,
+        "resumed history differs from the uninterrupted one (first difference at row {:?})",
+        first.iter().zip(&resumed).position(|(x, y)| x != y)
+    );
 }
 
 /// Distances between neighbouring particles of each main bar (neighbours in the initial lattice
-/// along x), in units of dx, in the last frame of `run`: one list per bar, from mid-span out.
-fn bar_spacings(run: &Path, dx: f64) -> Vec<Vec<f64>> {
-    let last = std::fs::read_dir(run.join("frames")).unwrap().count() - 1;
-    let f: rcsph_exchange::Frame = rcsph_exchange::codec::read_file(
-        rcsph_exchange::FileKind::Frame,
-        &rcsph_exchange::frame::rundir::frame_path(run, last),
-    )
-    .unwrap();
+/// along x), in units of dx, in the first frame of `run` at or after `time`: one list per bar,
+/// from mid-span out.
+fn bar_spacings(run: &Path, dx: f64, time: f64) -> Vec<Vec<f64>> {
+    let frames = std::fs::read_dir(run.join("frames")).unwrap().count();
+    let f = (0..frames)
+        .map(|k| {
+            rcsph_exchange::codec::read_file::<rcsph_exchange::Frame>(
+                rcsph_exchange::FileKind::Frame,
+                &rcsph_exchange::frame::rundir::frame_path(run, k),
+            )
+            .unwrap()
+        })
+        .find(|f| f.time >= time * (1.0 - 1e-9))
+        .expect("a frame at or after the time");
     // (y, z) lattice row of a bar -> (initial x, current position) of its particles.
     type Bars = std::collections::BTreeMap<(i64, i64), Vec<(f64, [f64; 3])>>;
     let mut bars = Bars::default();
@@ -303,8 +332,10 @@ fn k2000_run(dir: &Path, sets: &[&str]) -> std::path::PathBuf {
 }
 
 /// Issue 4: the average velocity (psi = 0.3) keeps the rebar together in a coarse beam: the
-/// largest gap between neighbouring bar particles stays under 1.5 dx. Both runs of that
-/// comparison have the artificial stress off, which would otherwise hide it. And the artificial
+/// largest gap between neighbouring bar particles stays under 1.5 dx with the artificial
+/// stress off, which would otherwise hide it. (Without the average velocity too the gap was
+/// 1.175 dx at 20 ms against 1.170 dx, 2026-12-19: at 25 mm the comparison does not separate
+/// them, so that run is no longer made.) And the artificial
 /// stress of the workflow scene (docs/model.md 9.13) keeps the bottom bars' particles from
 /// pairing up in tension: without it their spacings alternate (0.85 / 1.20 dx at 25 mm,
 /// 0.6 / 1.5 dx at 16.7 mm; docs/validation.md).
@@ -315,25 +346,21 @@ fn average_velocity_and_artificial_stress_keep_the_bars_whole() {
         let dir = tempfile::tempdir().unwrap();
         let mut sets = vec!["numerics.dx=0.025", "numerics.end_time=0.02"];
         sets.extend_from_slice(flags);
-        bar_spacings(&k2000_run(dir.path(), &sets), dx)
+        bar_spacings(&k2000_run(dir.path(), &sets), dx, 0.02)
     };
-    let scene = spacings(&[]);
+    // The scene as it is: the quick run (the same model at 25 mm) at 20 ms.
+    let scene = bar_spacings(&quick_out().join("quick/run"), dx, 0.02);
     let no_artificial = spacings(&["model.artificial_stress=false"]);
-    let neither = spacings(&[
-        "model.artificial_stress=false",
-        "model.average_velocity=false",
-    ]);
-    let gaps = [&no_artificial, &neither].map(|s| largest_bar_gap(s));
+    let gap = largest_bar_gap(&no_artificial);
     let pairing = [&scene, &no_artificial].map(|s| bar_pairing(s));
     println!(
-        "artificial stress off, largest main-bar gap at 20 ms: {:.3} dx with psi = 0.3, {:.3} dx \
-         without; pairing {:.3} dx with the artificial stress, {:.3} dx without",
-        gaps[0], gaps[1], pairing[0], pairing[1]
+        "artificial stress off, largest main-bar gap at 20 ms: {gap:.3} dx with psi = 0.3; \
+         pairing {:.3} dx with the artificial stress, {:.3} dx without",
+        pairing[0], pairing[1]
     );
     assert!(
-        gaps[0] < 1.5,
-        "bar particles separate with the average velocity: {:.3} dx",
-        gaps[0]
+        gap < 1.5,
+        "bar particles separate with the average velocity: {gap:.3} dx"
     );
     assert!(
         pairing[0] < 0.15 && pairing[1] > 0.25,
@@ -343,22 +370,19 @@ fn average_velocity_and_artificial_stress_keep_the_bars_whole() {
     );
 }
 
-/// The second law on the beam: with the crack reading (docs/model.md 9.11) the K2000 quick
-/// model's stresses do positive work and the materials' dissipation never falls, through the
-/// impact and the hinge (25 mm, 15 ms). With the orthotropic reading (the default before
-/// docs/model.md 9.12) the same run's dissipation falls from 10 ms on (docs/validation.md,
-/// "The material creates energy"). The scene sets the reading, so the test holds whatever the
-/// default.
+/// The second law on the beam: with the crack reading (docs/model.md 9.11), the scene's
+/// default, the K2000 quick model's stresses do positive work and the materials' dissipation
+/// never falls, through the impact, the hinge and the rebound (25 mm, 40 ms: the quick run).
+/// With the orthotropic reading (the default before docs/model.md 9.12) the dissipation falls
+/// from 10 ms on (docs/validation.md, "The material creates energy").
 #[test]
 fn crack_reading_keeps_the_beams_dissipation_rising() {
-    let dir = tempfile::tempdir().unwrap();
-    let run = k2000_run(
-        dir.path(),
-        &[
-            "numerics.dx=0.025",
-            "model.tension_damage=crack",
-            "numerics.end_time=0.015",
-        ],
+    let run = quick_out().join("quick/run");
+    let scene =
+        rcsph_exchange::Scene::from_file(&root().join("workflows/k2000-4.4.toml"), &[]).unwrap();
+    assert_eq!(
+        scene.model.tension_damage,
+        rcsph_exchange::scene::TensionDamage::Crack
     );
     let diss = column(&run, "material_dissipation_j");
     let internal = column(&run, "internal_j");
