@@ -212,23 +212,11 @@ mod tests {
     fn beam(k: f64, n0: f64, fb: f64, w: f64) -> (Frame, f64) {
         let (nx, ny, nz, dx) = (4, 3, 10, 0.01);
         let n = nx * ny * nz;
-        let mut f = Frame {
-            time: 0.01,
-            step: 1,
-            position: Vec::with_capacity(n),
-            velocity: vec![[0.0; 3]; n],
-            displacement: vec![[0.0, 0.0, -w]; n],
-            stress: Vec::with_capacity(n),
-            strain: vec![[0.0; 6]; n],
-            damage_tension: vec![0.0; n],
-            damage_compression: vec![0.0; n],
-            plastic_strain: vec![0.0; n],
-            density: vec![2350.0; n],
-            flags: vec![0; n],
-            material: vec![0; n],
-            tag: Vec::with_capacity(n),
-            material_names: vec!["concrete".into()],
-        };
+        let mut f = crate::cracks::tests::frame_with(&vec![[0.0; 6]; n], &vec![0; n]);
+        f.displacement = vec![[0.0, 0.0, -w]; n];
+        f.position.clear();
+        f.stress.clear();
+        f.tag.clear();
         let z_mid = 0.5 * nz as f64 * dx;
         for kz in 0..nz {
             for j in 0..ny {
