@@ -155,6 +155,19 @@ extreme_test!(
     ],
     None
 );
+// The same with the fixed crack (docs/model.md 9.17), whose axes turn with the spin and whose
+// cracks slide.
+extreme_test!(
+    every_damage_switch_and_erosion_fixed_crack,
+    [
+        "model.cap=true",
+        "model.compression_damage=true",
+        "model.tension_damage=\"fixed_crack\"",
+        "model.erosion=true",
+        "model.average_velocity=true"
+    ],
+    None
+);
 // The corrected kernel gradient with everything on: eroded particles and debris fall back to the
 // plain gradient (docs/model.md 15), and at 50 m/s the top face is shattered.
 extreme_test!(

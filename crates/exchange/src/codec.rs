@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 /// First bytes of every rcsph binary file.
 pub const MAGIC: &[u8; 6] = b"RCSPH\0";
 /// Version of the payload layout. Bump it whenever a serialized type changes.
-pub const FORMAT_VERSION: u32 = 3;
+pub const FORMAT_VERSION: u32 = 4;
 const HEADER_LEN: usize = 24;
 
 /// What a file holds; stored in the header so a frame is never read as a checkpoint.

@@ -68,4 +68,27 @@ fn crack_closure_by_opening_needs_the_crack_reading() {
     assert!(e.to_string().contains("\"crack\""), "{e}");
     let e = with(&["model.crack_closure=later"]).unwrap_err();
     assert_eq!(e.key, "model.crack_closure", "{e}");
+    // The fixed crack keeps its openings anyway; saying so is not an error.
+    let s = with(&[
+        "model.crack_closure=opening",
+        "model.tension_damage=fixed_crack",
+    ])
+    .unwrap();
+    assert_eq!(
+        s.model.tension_damage,
+        rcsph_exchange::scene::TensionDamage::FixedCrack
+    );
+    // Its interlock law needs a positive aggregate size (default 20 mm).
+    assert_eq!(
+        match &s.materials["concrete"] {
+            rcsph_exchange::scene::MaterialSpec::Dppc(d) => d.aggregate_size,
+            _ => f64::NAN,
+        },
+        0.02
+    );
+    let e = with(&["materials.concrete.aggregate_size=0"]).unwrap_err();
+    assert_eq!(e.key, "materials.concrete.aggregate_size", "{e}");
+    let e = with(&["model.tension_damage=fixed"]).unwrap_err();
+    assert_eq!(e.key, "model.tension_damage", "{e}");
+    assert!(e.to_string().contains("fixed_crack"), "{e}");
 }

@@ -20,6 +20,7 @@ fn example_paths_run_and_show_their_physics() {
         "uniaxial_tension.toml",
         "hydrostatic_compression.toml",
         "turning_crack.toml",
+        "turning_fixed_crack.toml",
     ] {
         let mut config = load(&example(name)).unwrap();
         let steps: usize = config.segments.iter().map(|s| s.steps).sum();
@@ -66,6 +67,14 @@ fn example_paths_run_and_show_their_physics() {
                 let sig = rcsph_exchange::tensor::principal_values(&last.stress);
                 assert!(eps[0] > 0.99e-4, "{eps:?}");
                 assert!(sig[0] < -K2000_SC, "{sig:?}");
+            }
+            "turning_fixed_crack.toml" => {
+                // The same path with the fixed crack (docs/model.md 9.17): no compression beyond
+                // st (measured -2.95 MPa); the largest principal stress, 3.96 MPa, lies between
+                // the crack axes, where nothing cuts it (the limit of fixed orthogonal cracks).
+                let last = rows.last().unwrap();
+                let sig = rcsph_exchange::tensor::principal_values(&last.stress);
+                assert!(sig[0] > -K2000_ST && sig[2] < 1.5 * K2000_ST, "{sig:?}");
             }
             _ => {
                 let last = rows.last().unwrap();

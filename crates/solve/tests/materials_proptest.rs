@@ -24,6 +24,8 @@ fn params() -> DppcParams {
         hardening_modulus: 1e9,
         cap_factor: s.cap_factor,
         cap_initial: s.cap_initial,
+        interlock_strength: (s.compressive_strength / 1e6).sqrt() * 1e6,
+        aggregate_size: s.aggregate_size,
     }
 }
 

@@ -108,9 +108,15 @@ pub enum TensionDamage {
     /// (docs/model.md 9.11; the default here, 9.12).
     #[default]
     Crack,
+    /// A fixed smeared crack: the crack axes are set once, by the principal frame of the stress
+    /// where the particle first reaches its tensile strength, and turn with the material; the
+    /// normal stress across each cracked axis is cut to `(1 - d) st` as in `Crack`, and an open
+    /// crack also slides, its shear held at `(1 - d) st` (docs/model.md 9.17).
+    FixedCrack,
 }
 
-/// When a crack of the crack reading (`tension_damage = "crack"`) carries compression again.
+/// When a crack of the crack readings (`tension_damage = "crack"` or `"fixed_crack"`) carries
+/// compression again.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum CrackClosure {
@@ -323,6 +329,9 @@ fn d_cap_factor() -> f64 {
 fn d_cap_initial() -> f64 {
     1.25
 }
+fn d_aggregate_size() -> f64 {
+    0.02
+}
 
 /// A material by its model. `model = "elastic" | "dppc" | "von_mises"`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -364,6 +373,10 @@ pub struct DppcSpec {
     /// Initial cap position -I1^pc(0) over sc (Eq. 9a as printed gives cap_factor / 2).
     #[serde(default = "d_cap_initial")]
     pub cap_initial: f64,
+    /// Largest aggregate size (m): sets how a crack's shear strength falls as it opens under
+    /// `tension_damage = "fixed_crack"` (docs/model.md 9.17).
+    #[serde(default = "d_aggregate_size")]
+    pub aggregate_size: f64,
 }
 
 /// von Mises plasticity, linear isotropic hardening (METHOD.md 5).

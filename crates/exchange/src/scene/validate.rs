@@ -178,12 +178,17 @@ impl Checker<'_> {
             m.artificial_stress_epsilon,
         )?;
         self.positive("model.artificial_stress_n", m.artificial_stress_n)?;
-        if m.crack_closure == CrackClosure::Opening && m.tension_damage != TensionDamage::Crack {
+        if m.crack_closure == CrackClosure::Opening
+            && !matches!(
+                m.tension_damage,
+                TensionDamage::Crack | TensionDamage::FixedCrack
+            )
+        {
             return Err(self.err(
                 "model.crack_closure",
                 "\"opening\"",
-                "\"opening\" tracks the cracks of model.tension_damage = \"crack\"; with another \
-                 reading use \"immediate\" (the default)",
+                "\"opening\" tracks the cracks of model.tension_damage = \"crack\" or \
+                 \"fixed_crack\"; with another reading use \"immediate\" (the default)",
             ));
         }
         if let Some(axis) = m.plane_strain {
@@ -240,6 +245,7 @@ impl Checker<'_> {
                     self.non_negative(&k("hardening_modulus"), d.hardening_modulus)?;
                     self.positive(&k("cap_factor"), d.cap_factor)?;
                     self.positive(&k("cap_initial"), d.cap_initial)?;
+                    self.positive(&k("aggregate_size"), d.aggregate_size)?;
                     if d.cap_initial > d.cap_factor {
                         return Err(self.err(
                             &k("cap_initial"),

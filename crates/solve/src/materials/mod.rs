@@ -206,6 +206,7 @@ pub fn check(spec: &rcsph_exchange::scene::MaterialSpec) -> Result<(), Parameter
             positive("fracture_energy", m.fracture_energy)?;
             non_negative("hardening_modulus", m.hardening_modulus)?;
             positive("cap_initial", m.cap_initial)?;
+            positive("aggregate_size", m.aggregate_size)?;
             positive("cap_factor", m.cap_factor)?;
             if m.cap_initial >= m.cap_factor {
                 return Err(ParameterError {
@@ -340,6 +341,9 @@ fn build_spec(
                 hardening_modulus: m.hardening_modulus * s,
                 cap_factor: m.cap_factor,
                 cap_initial: m.cap_initial,
+                // sqrt(sc) in MPa, the scale of the interlock law (a stress, so scaled by s).
+                interlock_strength: (m.compressive_strength / 1e6).sqrt() * 1e6 * s,
+                aggregate_size: m.aggregate_size,
             },
             &dppc::Switches::from_model(switches),
         )),
@@ -362,6 +366,7 @@ mod tests {
             hardening_modulus: 0.0,
             cap_factor: 2.5,
             cap_initial: 1.25,
+            aggregate_size: 0.02,
         }
     }
 

@@ -21,6 +21,7 @@ pub fn k2000() -> DppcSpec {
         hardening_modulus: 0.0,
         cap_factor: 2.5,
         cap_initial: 1.25,
+        aggregate_size: 0.02,
     }
 }
 
@@ -35,6 +36,7 @@ pub fn s800() -> DppcSpec {
         hardening_modulus: 0.0,
         cap_factor: 2.5,
         cap_initial: 1.25,
+        aggregate_size: 0.02,
     }
 }
 

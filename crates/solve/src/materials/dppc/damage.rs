@@ -53,6 +53,15 @@ pub enum Reading {
     Orthotropic,
     Unilateral,
     Crack,
+    /// The fixed crack of [`super::crack`].
+    FixedCrack,
+}
+
+impl Reading {
+    /// The readings that cut the stress itself instead of scaling the effective stress.
+    pub fn cuts(self) -> bool {
+        matches!(self, Self::Crack | Self::FixedCrack)
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -63,9 +72,6 @@ pub struct Tension {
     /// `2 G_f / st`: `eps_crc` times the particle size.
     pub crack_band: f64,
     pub reading: Reading,
-    /// The crack reading keeps each crack's opening strain and closes it before the crack
-    /// carries compression ([`Self::cut`]); `new` leaves it off.
-    pub track_opening: bool,
 }
 
 impl Tension {
@@ -75,7 +81,6 @@ impl Tension {
             eps_0: st / youngs_modulus,
             crack_band: 2.0 * fracture_energy / st,
             reading,
-            track_opening: false,
         }
     }
 
@@ -132,8 +137,8 @@ impl Tension {
                 let phi = (1.0 - d[0]) * (1.0 - d[1]) * (1.0 - d[2]);
                 sigma_bar.map(|v| phi * v)
             }
-            // The crack reading has already cut the stress it keeps (`cut`).
-            Reading::Crack => *sigma_bar,
+            // The crack readings have already cut the stress they keep (`cut`, `crack::cut`).
+            Reading::Crack | Reading::FixedCrack => *sigma_bar,
             Reading::Orthotropic => {
                 if d.iter().all(|&v| v == 0.0) {
                     return *sigma_bar;
@@ -186,13 +191,16 @@ impl Tension {
     /// `frame` is the principal frame of the strain (`principal_frame(strain).1`), computed
     /// once per step by the caller, which cuts several times in a step.
     ///
-    /// With `opening` (the ranked opening strains of [`Self::track_opening`]) each cut's
+    /// With `opening` (the ranked opening strains of `crack_closure = "opening"`) each cut's
     /// `dlambda` is added to its direction's opening, and a cracked direction whose normal
     /// stress is compressive while it is open closes first: the same flow with `dlambda < 0`
     /// brings `sigma_nn` back to 0 (dissipating `sigma_nn dlambda >= 0`) until the opening is
     /// used up, so an open crack carries no compression and a closed one carries it as intact
     /// concrete. Without it the opening is never given back: any unloading of a crack is stiff
     /// compression at once.
+    ///
+    /// Returns the cut stress and its plastic work, each direction's flow read at the normal
+    /// stress it leaves (`(1 - d) st dlambda`, `0` for a closure, never negative).
     pub fn cut(
         &self,
         d: &[f64],
@@ -201,9 +209,10 @@ impl Tension {
         lambda: f64,
         mu: f64,
         mut opening: Option<&mut [f64]>,
-    ) -> Sym6 {
+    ) -> (Sym6, f64) {
         let mut m = to_matrix(sigma);
         let stiff = lambda + 2.0 * mu;
+        let mut work = 0.0;
         for c in (0..3).rev() {
             let rank = 2 - c;
             if d[rank] <= 0.0 {
@@ -219,11 +228,12 @@ impl Tension {
                 _ => continue,
             };
             m -= Matrix3::identity() * (lambda * dl) + n * n.transpose() * (2.0 * mu * dl);
+            work += (n.transpose() * m * n)[0] * dl;
             if let Some(o) = opening.as_deref_mut() {
                 o[rank] = (o[rank] + dl).max(0.0);
             }
         }
-        from_matrix(&m)
+        (from_matrix(&m), work)
     }
 
     /// Whether [`Self::cut`] acts on `sigma`: a cracked direction of `frame` whose normal stress

@@ -10,8 +10,9 @@
 //! | 6 | always | `kappa`, cone plastic strain (axial plastic strain of uniaxial compression) |
 //! | next | `cap` | `eps_v^p`, volumetric plastic strain `tr(eps^p)` (cone dilatancy + cap compaction) |
 //! | next | `cap` and `compression_damage` | `D`, compressive damage |
-//! | next 3 | `tension_damage` not `off` | `d_1, d_2, d_3`, strength lost by rank of principal strain |
-//! | next 3 | `crack` reading, `crack_closure = "opening"` | crack opening strains by the same rank |
+//! | next 3 | `tension_damage` not `off` | `d_1, d_2, d_3`, strength lost by rank of principal strain (by crack axis for `fixed_crack`) |
+//! | next 3 | `crack` with `crack_closure = "opening"`, or `fixed_crack` | crack opening strains, by the same rank or axis |
+//! | next 6 | `fixed_crack` | the first two crack axes (unit vectors; zero until cracked), co-rotated |
 //! | last | any damage | flags: 1 cracked, 2 crushed, 8 cap has yielded (damage onset) |
 //!
 //! The state is the history: `update` recomputes the Cauchy stress from `sigma_bar` and the
@@ -23,13 +24,13 @@
 
 pub mod cap;
 pub mod cone;
+pub mod crack;
 pub mod damage;
 
 use super::{compliance, dissipation, hooke, lame, rotate, Material, PointReport, StrainStep};
 use cap::Cap;
 use cone::Cone;
 use damage::{Compression, Reading, Tension};
-use nalgebra::Matrix3;
 use rcsph_exchange::frame::flag;
 use rcsph_exchange::scene::{CrackClosure, Model, TensionDamage};
 use rcsph_exchange::tensor::{deviator, j2, max_principal, trace, Sym6};
@@ -51,6 +52,10 @@ pub struct DppcParams {
     pub hardening_modulus: f64,
     pub cap_factor: f64,
     pub cap_initial: f64,
+    /// `sqrt(sc)` with sc in MPa, as a stress (Pa): the scale of the fixed crack's interlock law.
+    pub interlock_strength: f64,
+    /// Largest aggregate size (m).
+    pub aggregate_size: f64,
 }
 
 /// The `[model]` switches this material reads.
@@ -59,8 +64,9 @@ pub struct Switches {
     pub cap: bool,
     pub compression_damage: bool,
     pub tension: Option<Reading>,
-    /// The crack reading keeps each crack's opening, and a crack carries compression only once
-    /// that is taken back (`model.crack_closure = "opening"`).
+    /// The crack readings keep each crack's opening, and a crack carries compression only once
+    /// that is taken back (`model.crack_closure = "opening"`; the fixed crack always does, the
+    /// readings that do not cut never).
     pub track_opening: bool,
 }
 
@@ -72,12 +78,13 @@ impl Switches {
             TensionDamage::Orthotropic => Some(Reading::Orthotropic),
             TensionDamage::Unilateral => Some(Reading::Unilateral),
             TensionDamage::Crack => Some(Reading::Crack),
+            TensionDamage::FixedCrack => Some(Reading::FixedCrack),
         };
         Self {
             cap: m.cap,
             compression_damage: m.compression_damage,
             tension,
-            track_opening: tension == Some(Reading::Crack)
+            track_opening: tension.is_some_and(Reading::cuts)
                 && m.crack_closure == CrackClosure::Opening,
         }
     }
@@ -109,6 +116,7 @@ struct Layout {
     damage_c: Option<usize>,
     damage_t: Option<usize>,
     opening: Option<usize>,
+    crack_axes: Option<usize>,
     flags: Option<usize>,
 }
 
@@ -125,6 +133,8 @@ pub struct Dppc {
     cap: Option<Cap>,
     compression: Option<Compression>,
     tension: Option<Tension>,
+    /// The fixed crack's laws (present with `fixed_crack`).
+    crack: Option<crack::Law>,
     layout: Layout,
     /// Acceptance tolerance of a trial against a surface (Pa).
     tol: f64,
@@ -146,10 +156,11 @@ impl Dppc {
         let cap = sw.cap.then(|| Cap::new(sc, p.cap_factor, p.cap_initial));
         let compression =
             (sw.cap && sw.compression_damage).then(|| Compression::new(p.youngs_modulus, sc));
-        let tension = sw.tension.map(|r| Tension {
-            track_opening: sw.track_opening && r == Reading::Crack,
-            ..Tension::new(p.youngs_modulus, p.tensile_strength, p.fracture_energy, r)
-        });
+        let tension = sw
+            .tension
+            .map(|r| Tension::new(p.youngs_modulus, p.tensile_strength, p.fracture_energy, r));
+        let cuts = tension.is_some_and(|t| t.reading.cuts());
+        let fixed = tension.is_some_and(|t| t.reading == Reading::FixedCrack);
         let mut next = KAPPA + 1;
         let mut slot = |present: bool, n: usize| {
             present.then(|| {
@@ -160,7 +171,10 @@ impl Dppc {
         let eps_v_p = slot(cap.is_some(), 1);
         let damage_c = slot(compression.is_some(), 1);
         let damage_t = slot(tension.is_some(), 3);
-        let opening = slot(tension.is_some_and(|t| t.track_opening), 3);
+        // A fixed crack always keeps its openings: without them a crack whose strain falls is in
+        // compression at once, and the turn of docs/model.md 9.16 loads it as it loads `crack`.
+        let opening = slot(fixed || (cuts && sw.track_opening), 3);
+        let crack_axes = slot(fixed, crack::FRAME_LEN);
         let flags = slot(compression.is_some() || tension.is_some(), 1);
         let layout = Layout {
             len: next,
@@ -168,6 +182,7 @@ impl Dppc {
             damage_c,
             damage_t,
             opening,
+            crack_axes,
             flags,
         };
         Self {
@@ -179,6 +194,15 @@ impl Dppc {
             cap,
             compression,
             tension,
+            crack: tension.filter(|_| fixed).map(|t| crack::Law {
+                tension: t,
+                interlock: crack::Interlock {
+                    scale: p.interlock_strength,
+                    aggregate_size: p.aggregate_size,
+                },
+                lambda,
+                mu,
+            }),
             layout,
             tol: 1e-12 * sc,
         }
@@ -220,17 +244,17 @@ impl Dppc {
 
     /// The crack reading's return: the cut, then the cone and cap again, up to `CRACK_PASSES`
     /// times in turn; each pass is a plastic flow on the stress the particle carries, so each
-    /// dissipates. Updates `c` and says whether the stress changed.
+    /// dissipates. `cut` gives the cut stress and the cut's plastic work, each of its flows read
+    /// at its own end stress. Updates `c`; where the stress changed, returns the passes' plastic
+    /// work on the effective stress, each return read at its own end stress
+    /// (`s_out : C^-1 (s_in - s_out)`, not negative for the cone, apex, cap or corner), so that a
+    /// cut and a later cone return in one step are not both read at the step's end stress.
     fn cut_in_turn(
         &self,
-        t: &Tension,
-        d: &[f64; 3],
-        frame: &Matrix3<f64>,
         c: &mut Corrected,
-        mut opening: Option<&mut [f64]>,
-    ) -> bool {
-        let mut cut = |s: &Sym6| t.cut(d, s, frame, self.lambda, self.mu, opening.as_deref_mut());
-        let mut sb = cut(&c.sigma_bar);
+        mut cut: impl FnMut(&Sym6) -> (Sym6, f64),
+    ) -> Option<f64> {
+        let (mut sb, mut work) = cut(&c.sigma_bar);
         for _ in 0..CRACK_PASSES {
             let cc = self.correct(&sb, c.kappa, c.eps_v_p);
             if cc.surface == Surface::Elastic {
@@ -238,11 +262,20 @@ impl Dppc {
             }
             c.kappa = cc.kappa;
             c.eps_v_p = cc.eps_v_p;
-            sb = cut(&cc.sigma_bar);
+            work += self.pass_work(&sb, &cc.sigma_bar);
+            let (next, w) = cut(&cc.sigma_bar);
+            sb = next;
+            work += w;
         }
         let changed = sb != c.sigma_bar;
         c.sigma_bar = sb;
-        changed
+        changed.then_some(work)
+    }
+
+    /// The plastic work of one return from `from` to `to`, read at `to`.
+    fn pass_work(&self, from: &Sym6, to: &Sym6) -> f64 {
+        let back = [0, 1, 2, 3, 4, 5].map(|k| from[k] - to[k]);
+        rcsph_exchange::tensor::ddot(to, &compliance(self.lambda, self.mu, &back))
     }
 
     /// Plastic corrector of a trial effective stress (the return map of cone, apex, cap and
@@ -311,6 +344,111 @@ impl Dppc {
             eps_v_p: r.eps_v_p,
             surface: Surface::Corner,
         }
+    }
+
+    /// Whether the corrected stress has reached the tensile strength in this step: `(a cone or
+    /// apex return on the tensile side, that or the largest principal effective stress at st)`.
+    /// Cracks open, and damage grows, only then (deviation 9.9): a cracked particle that is
+    /// compressed later (cone dilatancy makes its lateral strains grow) keeps its damage.
+    fn tensile_strength_reached(&self, t: &Tension, c: &Corrected) -> (bool, bool) {
+        let i1 = trace(&c.sigma_bar);
+        let cone_tension = matches!(c.surface, Surface::Cone | Surface::Apex) && i1 > 0.0;
+        // Largest principal stress <= I1/3 + (2/sqrt3) sqrt(J2): skip the eigen-solve where
+        // even that bound is below st.
+        let bound = i1 / 3.0 + 2.0 / 3f64.sqrt() * j2(&c.sigma_bar).sqrt();
+        let reached = cone_tension
+            || (bound >= t.st * (1.0 - 1e-9) && max_principal(&c.sigma_bar) >= t.st * (1.0 - 1e-9));
+        (cone_tension, reached)
+    }
+
+    /// Writes the corrected state back to the history.
+    fn keep(&self, c: &Corrected, h: &mut [f64]) {
+        h[SIGMA_BAR..SIGMA_BAR + 6].copy_from_slice(&c.sigma_bar);
+        h[KAPPA] = c.kappa;
+        if let Some(k) = self.layout.eps_v_p {
+            h[k] = c.eps_v_p;
+        }
+    }
+
+    /// Tension damage by rank of principal strain (every reading but `fixed_crack`): grows the
+    /// damage `h[k..k + 3]` where the strength is reached and, for the crack reading, cuts the
+    /// stress in the strain's principal frame (docs/model.md 9.11). Returns whether the damage
+    /// grew and, where the cut changed the stress, its passes' plastic work.
+    fn ranked_tension_step(
+        &self,
+        t: &Tension,
+        k: usize,
+        h: &mut [f64],
+        c: &mut Corrected,
+        step: &StrainStep,
+        flags: &mut u8,
+    ) -> (bool, Option<f64>) {
+        // The crack reading's cuts all use the strain's principal frame: one eigen-solve per
+        // step, and none for a particle that has not cracked.
+        let crack_frame = (t.reading == Reading::Crack && h[k..k + 3].iter().any(|&x| x > 0.0))
+            .then(|| rcsph_exchange::tensor::principal_frame(&step.strain).1);
+        let (_, reached) = self.tensile_strength_reached(t, c);
+        // The crack reading keeps the cut stress, below st once cracked: its cracks open
+        // further where the cut is about to act.
+        let active =
+            reached || crack_frame.is_some_and(|v| t.cut_acts(&h[k..k + 3], &c.sigma_bar, &v));
+        let mut grew = false;
+        if active {
+            *flags |= flag::CRACKED;
+            grew = t.grow(&mut h[k..k + 3], &c.sigma_bar, step);
+        }
+        let d = [h[k], h[k + 1], h[k + 2]];
+        if t.reading != Reading::Crack || d.iter().all(|&x| x <= 0.0) {
+            return (grew, None);
+        }
+        // A particle that cracks in this very step has no frame yet.
+        let frame =
+            crack_frame.unwrap_or_else(|| rcsph_exchange::tensor::principal_frame(&step.strain).1);
+        let mut opening = self.layout.opening.map(|o| &mut h[o..o + 3]);
+        let (lambda, mu) = (self.lambda, self.mu);
+        let cut = self.cut_in_turn(c, |s| {
+            t.cut(&d, s, &frame, lambda, mu, opening.as_deref_mut())
+        });
+        self.keep(c, h);
+        (grew, cut)
+    }
+
+    /// The fixed crack (docs/model.md 9.17, [`crack`]): turns the particle's crack axes with the
+    /// spin, or sets them where it first reaches its tensile strength; grows the damage of each
+    /// axis `h[k..k + 3]` and cuts and slides the stress on the cracked ones. Returns what
+    /// [`Self::ranked_tension_step`] returns.
+    fn fixed_crack_step(
+        &self,
+        t: &Tension,
+        k: usize,
+        h: &mut [f64],
+        c: &mut Corrected,
+        step: &StrainStep,
+        flags: &mut u8,
+    ) -> (bool, Option<f64>) {
+        let ax = self.layout.crack_axes.expect("fixed_crack has crack axes");
+        let cone_tension =
+            matches!(c.surface, Surface::Cone | Surface::Apex) && trace(&c.sigma_bar) > 0.0;
+        // Once cracked, the axes' own normal stresses decide (`crack::grow`): no eigen-solve.
+        let frame = match crack::load(&h[ax..ax + crack::FRAME_LEN]) {
+            Some(f) => crack::turn(&f, &step.spin),
+            None if self.tensile_strength_reached(t, c).1 => crack::onset(&c.sigma_bar),
+            None => return (false, None),
+        };
+        *flags |= flag::CRACKED;
+        crack::store(&frame, &mut h[ax..ax + crack::FRAME_LEN]);
+        let law = self.crack.expect("fixed_crack has its laws");
+        let grew = law.grow(&mut h[k..k + 3], &c.sigma_bar, &frame, step, cone_tension);
+        let d = [h[k], h[k + 1], h[k + 2]];
+        if d.iter().all(|&x| x <= 0.0) {
+            return (grew, None);
+        }
+        let mut opening = self.layout.opening.map(|o| &mut h[o..o + 3]);
+        let cut = self.cut_in_turn(c, |s| {
+            law.cut(&d, s, &frame, step.dx, opening.as_deref_mut())
+        });
+        self.keep(c, h);
+        (grew, cut)
     }
 
     /// Damaged Cauchy stress of the history's effective stress.
@@ -397,55 +535,19 @@ impl Material for Dppc {
                 }
             }
         }
-        // The crack reading's cuts all use the strain's principal frame: one eigen-solve per
-        // step, and none for a particle that has not cracked.
-        let crack_frame = match (self.tension, self.layout.damage_t) {
-            (Some(t), Some(k))
-                if t.reading == Reading::Crack && h[k..k + 3].iter().any(|&x| x > 0.0) =>
-            {
-                Some(rcsph_exchange::tensor::principal_frame(&step.strain).1)
-            }
-            _ => None,
-        };
+        // The plastic work of a step whose stress a crack reading cut, pass by pass.
+        let mut cut_work = None;
         if let (Some(t), Some(k)) = (self.tension, self.layout.damage_t) {
-            // The tensile strength is reached in this step: a cone (or apex) return on the
-            // tensile side, or the largest principal effective stress at st. Cracks open, and
-            // damage grows, only then (deviation 9.9): a cracked particle that is compressed
-            // later (cone dilatancy makes its lateral strains grow) keeps its damage as it is.
-            let i1 = trace(&c.sigma_bar);
-            // Largest principal stress <= I1/3 + (2/sqrt3) sqrt(J2): skip the eigen-solve
-            // where even that bound is below st.
-            let bound = i1 / 3.0 + 2.0 / 3f64.sqrt() * j2(&c.sigma_bar).sqrt();
-            let cone_tension = matches!(c.surface, Surface::Cone | Surface::Apex) && i1 > 0.0;
-            // The crack reading keeps the cut stress, below st once cracked: its cracks open
-            // further where the cut is about to act.
-            let active = cone_tension
-                || (bound >= t.st * (1.0 - 1e-9)
-                    && max_principal(&c.sigma_bar) >= t.st * (1.0 - 1e-9))
-                || crack_frame.is_some_and(|v| t.cut_acts(&h[k..k + 3], &c.sigma_bar, &v));
-            if active {
-                flags |= flag::CRACKED;
-                if t.grow(&mut h[k..k + 3], &c.sigma_bar, step) {
-                    damaged = true;
-                }
-            }
-        }
-        // The crack reading cuts the stress itself (docs/model.md 9.11).
-        if let (Some(t), Some(k)) = (self.tension, self.layout.damage_t) {
-            let d = [h[k], h[k + 1], h[k + 2]];
-            if t.reading == Reading::Crack && d.iter().any(|&x| x > 0.0) {
-                // A particle that cracks in this very step has no frame yet.
-                let frame = crack_frame
-                    .unwrap_or_else(|| rcsph_exchange::tensor::principal_frame(&step.strain).1);
-                let opening = self.layout.opening.map(|o| &mut h[o..o + 3]);
-                if self.cut_in_turn(&t, &d, &frame, &mut c, opening) {
-                    plastic = true;
-                }
-                h[SIGMA_BAR..SIGMA_BAR + 6].copy_from_slice(&c.sigma_bar);
-                h[KAPPA] = c.kappa;
-                if let Some(k) = self.layout.eps_v_p {
-                    h[k] = c.eps_v_p;
-                }
+            let first = self.pass_work(&trial, &c.sigma_bar);
+            let (grew, cut) = if t.reading == Reading::FixedCrack {
+                self.fixed_crack_step(&t, k, h, &mut c, step, &mut flags)
+            } else {
+                self.ranked_tension_step(&t, k, h, &mut c, step, &mut flags)
+            };
+            damaged |= grew;
+            if let Some(w) = cut {
+                plastic = true;
+                cut_work = Some(first + w);
             }
         }
         if let Some(k) = self.layout.flags {
@@ -472,12 +574,17 @@ impl Material for Dppc {
         } else {
             *stress
         };
-        dissipation(
-            stress,
-            &deps_p,
-            &undamaged,
-            &compliance(lambda, mu, &c.sigma_bar),
-        )
+        let eps_e = compliance(lambda, mu, &c.sigma_bar);
+        match cut_work {
+            // The crack readings keep the cut stress as it is, so the Cauchy stress is
+            // `(1 - D) sigma_bar` and its plastic work that of the passes, scaled alike.
+            Some(w) => {
+                let phi_c = self.layout.damage_c.map_or(1.0, |k| (1.0 - h[k]).max(0.0));
+                let released = [0, 1, 2, 3, 4, 5].map(|k| undamaged[k] - stress[k]);
+                phi_c * w + 0.5 * rcsph_exchange::tensor::ddot(&released, &eps_e)
+            }
+            None => dissipation(stress, &deps_p, &undamaged, &eps_e),
+        }
     }
     fn report(&self, h: &[f64]) -> PointReport {
         PointReport {

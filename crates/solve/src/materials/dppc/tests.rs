@@ -19,6 +19,8 @@ pub fn k2000() -> DppcParams {
         hardening_modulus: 0.0,
         cap_factor: 2.5,
         cap_initial: 1.25,
+        interlock_strength: 5.628e6,
+        aggregate_size: 0.02,
     }
 }
 
@@ -245,6 +247,9 @@ fn switched_off_parts_are_not_stored() {
     };
     assert_eq!(n(tracked(Reading::Crack)), 16);
     assert_eq!(n(tracked(Reading::Scalar)), 13);
+    // The fixed crack keeps its two first axes and, always, its openings: nine more.
+    assert_eq!(n(with_reading(Reading::FixedCrack)), 22);
+    assert_eq!(n(tracked(Reading::FixedCrack)), 22);
     // Without the cap, hydrostatic compression stays elastic at any pressure.
     let m = Dppc::new(&k2000(), &Switches::cone_only());
     let c = m.correct(&[-1e9, -1e9, -1e9, 0.0, 0.0, 0.0], 0.0, 0.0);
@@ -413,6 +418,7 @@ fn confined_crack_stores_no_more_than_its_work_in_the_scalar_and_crack_readings(
     for reading in [
         Reading::Scalar,
         Reading::Crack,
+        Reading::FixedCrack,
         Reading::Orthotropic,
         Reading::Unilateral,
     ] {
@@ -430,12 +436,16 @@ fn confined_crack_stores_no_more_than_its_work_in_the_scalar_and_crack_readings(
             work += 0.5 * (s0[0] + s[0]) * deps[0];
         }
         let stored = m.stored_energy(&s, &h);
+        println!(
+            "{reading:?}: stored {stored:.0} of {work:.0} J/m^3, lateral {:.3e}",
+            s[1]
+        );
         assert!(
             m.report(&h).damage_tension >= 1.0,
             "{reading:?}: fully cracked"
         );
         match reading {
-            Reading::Scalar | Reading::Crack => assert!(
+            Reading::Scalar | Reading::Crack | Reading::FixedCrack => assert!(
                 stored <= 0.02 * work && negative >= -1e-9 * work && s[1].abs() < 0.2 * ST,
                 "{reading:?}: stored {stored} of {work}, lateral {}, most negative step {negative}",
                 s[1]
@@ -461,6 +471,8 @@ fn no_step_of_a_random_walk_dissipates_negatively_in_the_scalar_and_crack_readin
         (Reading::Scalar, false),
         (Reading::Crack, false),
         (Reading::Crack, true),
+        (Reading::FixedCrack, false),
+        (Reading::FixedCrack, true),
         (Reading::Orthotropic, false),
     ] {
         let sw = Switches {
@@ -599,8 +611,27 @@ fn an_open_crack_carries_no_compression_until_its_opening_is_taken_back() {
 /// `crack_closure = "opening"`, which closes that one (its opening is kept by rank) but not
 /// the rest. Work = stored + dissipated and no step negative in both: the energy is stored,
 /// not made.
-#[test]
-fn a_turning_strain_frame_loads_cracked_concrete_that_every_principal_strain_stretches() {
+/// What the turning path of the next two tests leaves at a material point.
+struct Turned {
+    /// Least principal strain over the turn.
+    least_strain: f64,
+    stress: Sym6,
+    /// Least principal stress at the end.
+    least: f64,
+    /// Largest shear and normal stress across the largest principal strain, in the strain frame.
+    shear: f64,
+    across: f64,
+    work: f64,
+    stored: f64,
+    dissipated: f64,
+    negative: f64,
+    history: Vec<f64>,
+}
+
+/// A crack opened by a strain of 1 % along x (1e-4 across it, below cracking), then the same
+/// principal strains turned by 15 degrees about y (every principal strain stays at 1e-4 or
+/// more), in 500 + 500 steps, no spin.
+fn turning_path(m: &Dppc) -> Turned {
     let (a, b, theta) = (1e-2, 1e-4, 15f64.to_radians());
     let (sn, cs) = theta.sin_cos();
     let opened = [a, b, b, 0.0, 0.0, 0.0];
@@ -612,81 +643,228 @@ fn a_turning_strain_frame_loads_cracked_concrete_that_every_principal_strain_str
         0.0,
         (a - b) * sn * cs,
     ];
+    let mut h = vec![0.0; m.history_len()];
+    let (mut s, mut strain) = ([0.0; 6], [0.0f64; 6]);
+    let (mut work, mut dissipated, mut negative) = (0.0, 0.0, 0.0f64);
+    let mut least_strain = f64::INFINITY;
+    let n = 500;
+    for i in 0..2 * n {
+        let (from, to) = if i < n {
+            ([0.0; 6], opened)
+        } else {
+            (opened, turned)
+        };
+        let deps = [0, 1, 2, 3, 4, 5].map(|k| (to[k] - from[k]) / n as f64);
+        for k in 0..6 {
+            strain[k] += deps[k];
+        }
+        let s0 = s;
+        let d = m.update(&mut s, &mut h, &step(deps, strain));
+        dissipated += d;
+        negative = negative.min(d);
+        let mid = [0, 1, 2, 3, 4, 5].map(|k| 0.5 * (s0[k] + s[k]));
+        work += ddot(&mid, &deps);
+        if i >= n {
+            least_strain = least_strain.min(principal_values(&strain)[0]);
+        }
+    }
+    let (_, v) = principal_frame(&strain);
+    let sf = v.transpose() * to_matrix(&s) * v;
+    let t = Turned {
+        least_strain,
+        stress: s,
+        least: principal_values(&s)[0],
+        shear: sf[(0, 1)].abs().max(sf[(0, 2)].abs()).max(sf[(1, 2)].abs()),
+        across: sf[(2, 2)],
+        work,
+        stored: m.stored_energy(&s, &h),
+        dissipated,
+        negative,
+        history: h,
+    };
+    println!(
+        "least principal strain {:e}, stress {:?}: least principal {:e}, shear in the strain \
+         frame {:e}, normal across the crack {:e}; work {:e}, stored {:e}, dissipated {:e}, \
+         most negative step {:e}",
+        t.least_strain,
+        t.stress,
+        t.least,
+        t.shear,
+        t.across,
+        t.work,
+        t.stored,
+        t.dissipated,
+        t.negative
+    );
+    assert!(
+        t.least_strain >= b * (1.0 - 1e-9),
+        "the path stays tensile: {:e}",
+        t.least_strain
+    );
+    t
+}
+
+/// The crack reading's known defect (docs/model.md 9.16; pinned, like the orthotropic
+/// reading's negative dissipation): its openings are plastic strains left where they were made
+/// while the cuts act in the current principal frame of the strain. On the turning path (a crack
+/// opened along x, then the principal strains turned by 15 degrees, tensile throughout) the
+/// turned-away opening is strain the concrete no longer has, so the turn loads the cracked
+/// concrete elastically, to a principal compression beyond the compressive strength, with a
+/// shear in the strain frame that no cut sees. So do the immediate closure (the default),
+/// which also puts a compression across the crack itself, and the ranked opening of
+/// `crack_closure = "opening"`, which closes that one (its opening is kept by rank) but not
+/// the rest. Work = stored + dissipated and no step negative in both: the energy is stored,
+/// not made. The fixed crack (next test) is the remedy.
+#[test]
+fn a_turning_strain_frame_loads_cracked_concrete_that_every_principal_strain_stretches() {
     for track_opening in [false, true] {
         let sw = Switches {
             track_opening,
             ..with_reading(Reading::Crack)
         };
-        let m = Dppc::new(&k2000(), &sw);
-        let mut h = vec![0.0; m.history_len()];
-        let (mut s, mut strain) = ([0.0; 6], [0.0f64; 6]);
-        let (mut work, mut dissipated, mut negative) = (0.0, 0.0, 0.0f64);
-        let mut least_strain = f64::INFINITY;
-        let n = 500;
-        for i in 0..2 * n {
-            let (from, to) = if i < n {
-                ([0.0; 6], opened)
-            } else {
-                (opened, turned)
-            };
-            let deps = [0, 1, 2, 3, 4, 5].map(|k| (to[k] - from[k]) / n as f64);
-            for k in 0..6 {
-                strain[k] += deps[k];
-            }
-            let s0 = s;
-            let d = m.update(&mut s, &mut h, &step(deps, strain));
-            dissipated += d;
-            negative = negative.min(d);
-            let mid = [0, 1, 2, 3, 4, 5].map(|k| 0.5 * (s0[k] + s[k]));
-            work += ddot(&mid, &deps);
-            if i >= n {
-                least_strain = least_strain.min(principal_values(&strain)[0]);
-            }
-        }
-        let least = principal_values(&s)[0];
-        let (_, v) = principal_frame(&strain);
-        let sf = v.transpose() * to_matrix(&s) * v;
-        let shear = sf[(0, 1)].abs().max(sf[(0, 2)].abs()).max(sf[(1, 2)].abs());
-        let across = sf[(2, 2)];
-        let stored = m.stored_energy(&s, &h);
-        println!(
-            "track_opening {track_opening}: least principal strain {least_strain:e}, stress \
-             {s:?}: least principal {least:e}, shear in the strain frame {shear:e}, normal \
-             across the crack {across:e}; work {work:e}, stored {stored:e}, dissipated \
-             {dissipated:e}, most negative step {negative:e}"
-        );
-        assert!(
-            least_strain >= b * (1.0 - 1e-9),
-            "the path stays tensile: {least_strain:e}"
-        );
+        let t = turning_path(&Dppc::new(&k2000(), &sw));
         // Measured -35.3 / -32.9 MPa and 21.3 / 18.6 MPa (immediate / opening); across the
         // crack -7.7 MPa and 0.
         assert!(
-            least < -SC,
-            "{track_opening}: least principal stress {least:e}"
+            t.least < -SC,
+            "{track_opening}: least principal stress {:e}",
+            t.least
         );
         assert!(
-            shear > 2.0 * ST,
-            "{track_opening}: shear in the strain frame {shear:e}"
+            t.shear > 2.0 * ST,
+            "{track_opening}: shear in the strain frame {:e}",
+            t.shear
         );
         if track_opening {
             assert!(
-                across.abs() < 1e-6 * ST,
-                "opening: across the crack {across:e}"
+                t.across.abs() < 1e-6 * ST,
+                "opening: across the crack {:e}",
+                t.across
             );
         } else {
             assert!(
-                across < -ST,
-                "immediate: normal stress across the crack {across:e}"
+                t.across < -ST,
+                "immediate: normal stress across the crack {:e}",
+                t.across
             );
         }
         assert!(
-            (work - stored - dissipated).abs() < 1e-2 * work,
-            "{track_opening}: work {work}, stored {stored}, dissipated {dissipated}"
+            (t.work - t.stored - t.dissipated).abs() < 1e-2 * t.work,
+            "{track_opening}: work {}, stored {}, dissipated {}",
+            t.work,
+            t.stored,
+            t.dissipated
         );
         assert!(
-            negative > -1e-9 * work,
-            "{track_opening}: step dissipating {negative}"
+            t.negative > -1e-9 * t.work,
+            "{track_opening}: step dissipating {}",
+            t.negative
         );
     }
+}
+
+/// The fixed crack (docs/model.md 9.17) on the same turning path: its first crack keeps its
+/// axis (x) and is fully open (d = 1 at 1 %); when the strain across it falls (1 % to 0.93 %) it
+/// closes at zero stress (its opening is kept), and open (0.1 mm wide) it slides at its
+/// interlock strength, 2.7 MPa; the turn's strain along the crack plane (7.7e-4 along the
+/// turned z, beyond st/E) opens a second, orthogonal crack on axis z, cut to its softened
+/// strength. Measured: least principal stress -2.95 MPa, every component below st (the shear
+/// 2.75 MPa), against -35.3 MPa and 21.3 MPa of shear for the crack reading. Work = stored +
+/// dissipated (1.923e4 against 1.925e4 J/m^3), no step negative. Setting `track_opening`
+/// changes nothing: a fixed crack always keeps its opening.
+#[test]
+fn a_fixed_crack_keeps_its_axes_when_the_strain_frame_turns() {
+    for track_opening in [true, false] {
+        let sw = Switches {
+            track_opening,
+            ..with_reading(Reading::FixedCrack)
+        };
+        let m = Dppc::new(&k2000(), &sw);
+        let t = turning_path(&m);
+        let ax = m.layout.crack_axes.unwrap();
+        let frame = crack::load(&t.history[ax..ax + crack::FRAME_LEN]).unwrap();
+        assert!(
+            (frame[(0, 0)].abs() - 1.0).abs() < 1e-12,
+            "first crack across x: {frame}"
+        );
+        let k = m.layout.damage_t.unwrap();
+        let d = &t.history[k..k + 3];
+        assert!(d[0] == 1.0, "first crack fully open: {d:?}");
+        let dz = if frame[(2, 1)].abs() > 0.5 {
+            d[1]
+        } else {
+            d[2]
+        };
+        assert!(dz > 0.0 && dz < 1.0, "second crack along z: {d:?}");
+        assert!(t.least > -ST, "least principal stress {:e}", t.least);
+        assert!(t.stress.iter().all(|v| v.abs() < ST), "{:?}", t.stress);
+        assert!(
+            (t.work - t.stored - t.dissipated).abs() < 1e-2 * t.work,
+            "work {}, stored {}, dissipated {}",
+            t.work,
+            t.stored,
+            t.dissipated
+        );
+        assert!(
+            t.negative > -1e-9 * t.work,
+            "step dissipating {}",
+            t.negative
+        );
+    }
+}
+
+/// A fixed crack turns with the material: a crack opened across x to half its strength
+/// (uniaxial strain, lateral strains held), then the particle turned rigidly by 90 degrees about
+/// z (spin steps, no strain increment; the strain co-rotated as the material-point driver does),
+/// carries the rotated stress, its first axis now along y; pulled further along y it holds its
+/// normal stress at the softened strength of that crack and the damage grows on it, not on a
+/// new crack. An axis that did not turn would leave y intact, to be loaded to st.
+#[test]
+fn a_fixed_crack_turns_with_the_material() {
+    let m = Dppc::new(&k2000(), &with_reading(Reading::FixedCrack));
+    let t = Tension::new(20.5e9, ST, 50.0, Reading::FixedCrack);
+    let mut h = vec![0.0; m.history_len()];
+    let (mut s, mut strain) = ([0.0; 6], [0.0f64; 6]);
+    let open_to = 0.5 * (t.eps_0 + t.eps_crc(0.01));
+    let n = 400;
+    for _ in 0..n {
+        let deps = [open_to / n as f64, 0.0, 0.0, 0.0, 0.0, 0.0];
+        strain[0] += deps[0];
+        m.update(&mut s, &mut h, &step(deps, strain));
+    }
+    let k = m.layout.damage_t.unwrap();
+    let d0 = h[k];
+    assert!((d0 - 0.5).abs() < 0.01, "half-open crack across x: {d0}");
+    let before = s;
+    let w = std::f64::consts::FRAC_PI_2 / 1000.0;
+    let spin = Matrix3::new(0.0, -w, 0.0, w, 0.0, 0.0, 0.0, 0.0, 0.0);
+    for _ in 0..1000 {
+        strain = crate::materials::rotate(&strain, &spin);
+        let st = StrainStep {
+            spin,
+            ..step([0.0; 6], strain)
+        };
+        m.update(&mut s, &mut h, &st);
+    }
+    let ax = m.layout.crack_axes.unwrap();
+    let frame = crack::load(&h[ax..ax + crack::FRAME_LEN]).unwrap();
+    assert!(
+        (frame[(1, 0)].abs() - 1.0).abs() < 1e-9,
+        "axis 0 along y: {frame}"
+    );
+    assert!(
+        (s[1] - before[0]).abs() < 0.01 * before[0].abs() && (s[0] - before[1]).abs() < 0.01 * ST,
+        "rotated stress {s:?} from {before:?}"
+    );
+    for _ in 0..n {
+        let deps = [0.0, 0.2 * open_to / n as f64, 0.0, 0.0, 0.0, 0.0];
+        strain[1] += deps[1];
+        m.update(&mut s, &mut h, &step(deps, strain));
+        assert!(s[1] <= (1.0 - h[k]) * ST * 1.01 + 1e-6, "{s:?}, d {}", h[k]);
+    }
+    assert!(
+        h[k] > d0 && h[k + 1] == 0.0 && h[k + 2] == 0.0,
+        "{:?}",
+        &h[k..k + 3]
+    );
 }
