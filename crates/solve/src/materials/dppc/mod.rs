@@ -352,13 +352,18 @@ impl Dppc {
     /// compressed later (cone dilatancy makes its lateral strains grow) keeps its damage.
     fn tensile_strength_reached(&self, t: &Tension, c: &Corrected) -> (bool, bool) {
         let i1 = trace(&c.sigma_bar);
-        let cone_tension = matches!(c.surface, Surface::Cone | Surface::Apex) && i1 > 0.0;
+        let cone_tension = Self::cone_tension(c);
         // Largest principal stress <= I1/3 + (2/sqrt3) sqrt(J2): skip the eigen-solve where
         // even that bound is below st.
         let bound = i1 / 3.0 + 2.0 / 3f64.sqrt() * j2(&c.sigma_bar).sqrt();
         let reached = cone_tension
             || (bound >= t.st * (1.0 - 1e-9) && max_principal(&c.sigma_bar) >= t.st * (1.0 - 1e-9));
         (cone_tension, reached)
+    }
+
+    /// A cone (or apex) return on the tensile side.
+    fn cone_tension(c: &Corrected) -> bool {
+        matches!(c.surface, Surface::Cone | Surface::Apex) && trace(&c.sigma_bar) > 0.0
     }
 
     /// Writes the corrected state back to the history.
@@ -427,8 +432,7 @@ impl Dppc {
         flags: &mut u8,
     ) -> (bool, Option<f64>) {
         let ax = self.layout.crack_axes.expect("fixed_crack has crack axes");
-        let cone_tension =
-            matches!(c.surface, Surface::Cone | Surface::Apex) && trace(&c.sigma_bar) > 0.0;
+        let cone_tension = Self::cone_tension(c);
         // Once cracked, the axes' own normal stresses decide (`crack::grow`): no eigen-solve.
         let frame = match crack::load(&h[ax..ax + crack::FRAME_LEN]) {
             Some(f) => crack::turn(&f, &step.spin),
@@ -538,7 +542,7 @@ impl Material for Dppc {
         // The plastic work of a step whose stress a crack reading cut, pass by pass.
         let mut cut_work = None;
         if let (Some(t), Some(k)) = (self.tension, self.layout.damage_t) {
-            let first = self.pass_work(&trial, &c.sigma_bar);
+            let returned = c.sigma_bar;
             let (grew, cut) = if t.reading == Reading::FixedCrack {
                 self.fixed_crack_step(&t, k, h, &mut c, step, &mut flags)
             } else {
@@ -547,7 +551,8 @@ impl Material for Dppc {
             damaged |= grew;
             if let Some(w) = cut {
                 plastic = true;
-                cut_work = Some(first + w);
+                // Only where a cut acted: the first return's work, read at its own end.
+                cut_work = Some(self.pass_work(&trial, &returned) + w);
             }
         }
         if let Some(k) = self.layout.flags {

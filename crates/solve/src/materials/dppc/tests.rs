@@ -515,9 +515,9 @@ fn no_step_of_a_random_walk_dissipates_negatively_in_the_scalar_and_crack_readin
                 "{reading:?}: the known defect is gone: {negative}"
             );
         } else {
-            // With tracked openings a crack that closes and a cone return in the same step are
-            // both read at the step's end stress: measured -4e-8 of the work over the walk.
-            let tol = if track_opening { 1e-7 } else { 1e-9 };
+            // Each flow is read at its own end stress (docs/model.md 9.17), tracked openings
+            // included (-4e-8 of the work when the whole step was read at its end stress).
+            let tol = 1e-9;
             assert!(
                 negative > -tol * work,
                 "{reading:?} (track_opening {track_opening}): {negative} of {work}"
