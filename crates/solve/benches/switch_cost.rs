@@ -83,6 +83,11 @@ fn cases() -> Vec<(&'static str, &'static str, Model)> {
             concrete(TensionDamage::Crack),
         ),
         (
+            "dppc + cap + damages, fixed crack",
+            DPPC,
+            concrete(TensionDamage::FixedCrack),
+        ),
+        (
             "dppc + cap + damages, orthotropic",
             DPPC,
             concrete(TensionDamage::Orthotropic),

@@ -424,7 +424,7 @@ impl Dppc {
     /// [`Self::ranked_tension_step`] returns.
     fn fixed_crack_step(
         &self,
-        t: &Tension,
+        law: &crack::Law,
         k: usize,
         h: &mut [f64],
         c: &mut Corrected,
@@ -436,12 +436,11 @@ impl Dppc {
         // Once cracked, the axes' own normal stresses decide (`crack::grow`): no eigen-solve.
         let frame = match crack::load(&h[ax..ax + crack::FRAME_LEN]) {
             Some(f) => crack::turn(&f, &step.spin),
-            None if self.tensile_strength_reached(t, c).1 => crack::onset(&c.sigma_bar),
+            None if self.tensile_strength_reached(&law.tension, c).1 => crack::onset(&c.sigma_bar),
             None => return (false, None),
         };
         *flags |= flag::CRACKED;
         crack::store(&frame, &mut h[ax..ax + crack::FRAME_LEN]);
-        let law = self.crack.expect("fixed_crack has its laws");
         let grew = law.grow(&mut h[k..k + 3], &c.sigma_bar, &frame, step, cone_tension);
         let d = [h[k], h[k + 1], h[k + 2]];
         if d.iter().all(|&x| x <= 0.0) {
@@ -543,8 +542,8 @@ impl Material for Dppc {
         let mut cut_work = None;
         if let (Some(t), Some(k)) = (self.tension, self.layout.damage_t) {
             let returned = c.sigma_bar;
-            let (grew, cut) = if t.reading == Reading::FixedCrack {
-                self.fixed_crack_step(&t, k, h, &mut c, step, &mut flags)
+            let (grew, cut) = if let Some(law) = &self.crack {
+                self.fixed_crack_step(law, k, h, &mut c, step, &mut flags)
             } else {
                 self.ranked_tension_step(&t, k, h, &mut c, step, &mut flags)
             };
