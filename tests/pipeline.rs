@@ -370,19 +370,19 @@ fn average_velocity_and_artificial_stress_keep_the_bars_whole() {
     );
 }
 
-/// The second law on the beam: with the crack reading (docs/model.md 9.11), the scene's
-/// default, the K2000 quick model's stresses do positive work and the materials' dissipation
+/// The second law on the beam: with the fixed crack (docs/model.md 9.17), the scene's
+/// default (9.18; the crack reading of 9.11 before it passed this too), the K2000 quick model's stresses do positive work and the materials' dissipation
 /// never falls, through the impact, the hinge and the rebound (25 mm, 40 ms: the quick run).
 /// With the orthotropic reading (the default before docs/model.md 9.12) the dissipation falls
 /// from 10 ms on (docs/validation.md, "The material creates energy").
 #[test]
-fn crack_reading_keeps_the_beams_dissipation_rising() {
+fn fixed_crack_keeps_the_beams_dissipation_rising() {
     let run = quick_out().join("quick/run");
     let scene =
         rcsph_exchange::Scene::from_file(&root().join("workflows/k2000-4.4.toml"), &[]).unwrap();
     assert_eq!(
         scene.model.tension_damage,
-        rcsph_exchange::scene::TensionDamage::Crack
+        rcsph_exchange::scene::TensionDamage::FixedCrack
     );
     let diss = column(&run, "material_dissipation_j");
     let internal = column(&run, "internal_j");

@@ -78,12 +78,12 @@ fn cases() -> Vec<(&'static str, &'static str, Model)> {
             },
         ),
         (
-            "dppc + cap + damages, crack (default)",
+            "dppc + cap + damages, crack",
             DPPC,
             concrete(TensionDamage::Crack),
         ),
         (
-            "dppc + cap + damages, fixed crack",
+            "dppc + cap + damages, fixed crack (default)",
             DPPC,
             concrete(TensionDamage::FixedCrack),
         ),

@@ -105,13 +105,14 @@ pub enum TensionDamage {
     /// A smeared crack: the normal stress across each cracked direction of the strain frame is
     /// cut to the softened strength `(1 - d) st` by a plastic flow along the crack normal, on
     /// the stress itself, so plasticity and damage see one stress and every step dissipates
-    /// (docs/model.md 9.11; the default here, 9.12).
-    #[default]
+    /// (docs/model.md 9.11; the default from 9.12 until 9.18).
     Crack,
     /// A fixed smeared crack: the crack axes are set once, by the principal frame of the stress
     /// where the particle first reaches its tensile strength, and turn with the material; the
-    /// normal stress across each cracked axis is cut to `(1 - d) st` as in `Crack`, and an open
-    /// crack also slides, its shear held at `(1 - d) st` (docs/model.md 9.17).
+    /// normal stress across each cracked axis is cut to `(1 - d) st` as in `Crack`, the opening
+    /// is kept, and an open crack also slides, its shear held at the aggregate-interlock
+    /// strength of its width (docs/model.md 9.17; the default here, 9.18).
+    #[default]
     FixedCrack,
 }
 
@@ -198,7 +199,7 @@ impl Default for Model {
             symmetry: Symmetry::None,
             cap: true,
             compression_damage: true,
-            tension_damage: TensionDamage::Crack,
+            tension_damage: TensionDamage::FixedCrack,
             crack_closure: CrackClosure::Immediate,
             average_velocity: true,
             psi: 0.3,
