@@ -89,8 +89,13 @@ fn main() {
         Ok(s) => {
             if !cli.quiet {
                 eprintln!(
-                    "rcsph-solve: {} steps to t = {:e} s in {:.2} s ({:.3e} particle-steps/s), energy error {:.2e}",
-                    s.steps, s.end_time_s, s.wall_s, s.particle_steps_per_s, s.final_energy_error
+                    "rcsph-solve: {} steps in {:.2} s ({:.3e} particle-steps/s), to step {} at t = {:e} s, energy error {:.2e}",
+                    s.steps_this_run,
+                    s.wall_s,
+                    s.particle_steps_per_s,
+                    s.steps,
+                    s.end_time_s,
+                    s.final_energy_error
                 );
             }
         }

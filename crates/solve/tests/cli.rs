@@ -218,6 +218,25 @@ fn restart_and_thread_count_are_bit_identical() {
         serde_json::from_str(&std::fs::read_to_string(a.join(rundir::SUMMARY)).unwrap()).unwrap();
     assert_eq!(summary["particles"].as_u64(), Some(p.len() as u64));
     assert!(summary["peak_impact_force_n"].as_f64().unwrap() > 0.0);
+    // The restarted run counts its steps from t = 0 but its rates over its own steps only.
+    let json = |r: &Path| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(r.join(rundir::SUMMARY)).unwrap()).unwrap()
+    };
+    let (sa, sb) = (json(&a), json(&b));
+    let all = sa["steps"].as_u64().unwrap();
+    assert_eq!(sa["steps_this_run"].as_u64(), Some(all));
+    assert_eq!(sb["steps"].as_u64(), Some(all));
+    // The checkpoint is named by its step (ckpt_<step>.bin).
+    let stem = mid.file_stem().unwrap().to_str().unwrap();
+    let own = all - stem.trim_start_matches("ckpt_").parse::<u64>().unwrap();
+    assert!(own > 0 && own < all, "{own} of {all}");
+    assert_eq!(sb["steps_this_run"].as_u64(), Some(own));
+    let rate = p.len() as f64 * own as f64 / sb["wall_s"].as_f64().unwrap();
+    let reported = sb["particle_steps_per_s"].as_f64().unwrap();
+    assert!(
+        (reported - rate).abs() <= 1e-9 * rate,
+        "{reported} vs {rate}"
+    );
 }
 
 #[test]

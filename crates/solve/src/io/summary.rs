@@ -5,7 +5,12 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
     pub particles: usize,
+    /// The last step's number, counted from t = 0 (a restarted run goes on counting).
     pub steps: u64,
+    /// Steps this invocation took: `steps` less the restart checkpoint's step; the wall time
+    /// and the rates below are this invocation's.
+    #[serde(default)]
+    pub steps_this_run: u64,
     pub end_time_s: f64,
     pub wall_s: f64,
     pub threads: usize,

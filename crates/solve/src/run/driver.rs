@@ -111,6 +111,7 @@ impl Solver {
         let s = Summary {
             particles: n,
             steps: self.clock.step,
+            steps_this_run: steps,
             end_time_s: self.clock.time,
             wall_s: wall,
             threads,
