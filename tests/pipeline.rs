@@ -335,7 +335,10 @@ fn k2000_run(dir: &Path, sets: &[&str]) -> std::path::PathBuf {
 /// largest gap between neighbouring bar particles stays under 1.5 dx with the artificial
 /// stress off, which would otherwise hide it. (Without the average velocity too the gap was
 /// 1.175 dx at 20 ms against 1.170 dx, 2026-12-19: at 25 mm the comparison does not separate
-/// them, so that run is no longer made.) And the artificial
+/// them, so that run is no longer made.) That run is made with the crack reading, under which
+/// the 1.5 dx bound was set: with the fixed crack, the default since docs/model.md 9.18, and no
+/// artificial stress the bars pair up further (pairing 0.910 dx, largest gap 1.575 dx at 20 ms,
+/// 2026-12-20), a gap that is the pairing, not the average velocity. And the artificial
 /// stress of the workflow scene (docs/model.md 9.13) keeps the bottom bars' particles from
 /// pairing up in tension: without it their spacings alternate (0.85 / 1.20 dx at 25 mm,
 /// 0.6 / 1.5 dx at 16.7 mm; docs/validation.md).
@@ -350,7 +353,10 @@ fn average_velocity_and_artificial_stress_keep_the_bars_whole() {
     };
     // The scene as it is: the quick run (the same model at 25 mm) at 20 ms.
     let scene = bar_spacings(&quick_out().join("quick/run"), dx, 0.02);
-    let no_artificial = spacings(&["model.artificial_stress=false"]);
+    let no_artificial = spacings(&[
+        "model.artificial_stress=false",
+        "model.tension_damage=crack",
+    ]);
     let gap = largest_bar_gap(&no_artificial);
     let pairing = [&scene, &no_artificial].map(|s| bar_pairing(s));
     println!(

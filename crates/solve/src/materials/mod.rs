@@ -427,7 +427,8 @@ mod tests {
             tension_damage: rcsph_exchange::scene::TensionDamage::Off,
             ..Model::default()
         };
-        assert_eq!(all.history_len(), 13);
+        // The default fixed crack: 13 numbers of the crack reading, 3 openings, 6 axis numbers.
+        assert_eq!(all.history_len(), 22);
         assert_eq!(build(&inst, None, &off).history_len(), 7);
         // Scale multiplies stiffness and density (P-wave speed unchanged).
         let scaled = build(
