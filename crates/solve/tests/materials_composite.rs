@@ -80,7 +80,8 @@ fn uniaxial_strain_below_yield_and_cracking_is_the_rule_of_mixtures() {
         m.history_len(),
         6 + steel_part.history_len() + 6 + concrete_part.history_len()
     );
-    assert_eq!(m.history_len(), 6 + 1 + 6 + 13);
+    // The default concrete (fixed crack) keeps 22 numbers.
+    assert_eq!(m.history_len(), 6 + 1 + 6 + 22);
 
     // Uniaxial compressive strain, 10 steps to -1e-4: steel at 27 MPa (fy 366), concrete at
     // -2.7 MPa axially with compressive lateral stress (no cracking, far from the cone).
@@ -211,7 +212,7 @@ fn axial_bar_cell_stiffens_along_the_bar_only() {
     let (lc, mc) = lame(K2000_E, 0.17);
     let want_m = F * 202e9 + (1.0 - F) * (lc + 2.0 * mc);
     assert!((m.p_wave_modulus() - want_m).abs() < 1e-12 * want_m);
-    assert_eq!(m.history_len(), 6 + 5 + 6 + 13);
+    assert_eq!(m.history_len(), 6 + 5 + 6 + 22);
     for (axis, k_along, k_across) in [(0, 0, 1), (1, 1, 0)] {
         let mut h = vec![f64::NAN; m.history_len()];
         m.init_history(&mut h);
