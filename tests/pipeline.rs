@@ -338,7 +338,9 @@ fn k2000_run(dir: &Path, sets: &[&str]) -> std::path::PathBuf {
 /// them, so that run is no longer made.) That run is made with the crack reading, under which
 /// the 1.5 dx bound was set: with the fixed crack, the default since docs/model.md 9.18, and no
 /// artificial stress the bars pair up further (pairing 0.910 dx, largest gap 1.575 dx at 20 ms,
-/// 2026-12-20), a gap that is the pairing, not the average velocity. And the artificial
+/// 2026-12-20: drop the `tension_damage` setting below to see it), a gap that is the pairing,
+/// not the average velocity; the scene itself (fixed crack, artificial stress) is held to the
+/// same 1.5 dx (1.059 dx at 20 ms, 2026-12-20; 1.170 dx for the crack reading without it). And the artificial
 /// stress of the workflow scene (docs/model.md 9.13) keeps the bottom bars' particles from
 /// pairing up in tension: without it their spacings alternate (0.85 / 1.20 dx at 25 mm,
 /// 0.6 / 1.5 dx at 16.7 mm; docs/validation.md).
@@ -358,15 +360,21 @@ fn average_velocity_and_artificial_stress_keep_the_bars_whole() {
         "model.tension_damage=crack",
     ]);
     let gap = largest_bar_gap(&no_artificial);
+    let scene_gap = largest_bar_gap(&scene);
     let pairing = [&scene, &no_artificial].map(|s| bar_pairing(s));
     println!(
-        "artificial stress off, largest main-bar gap at 20 ms: {gap:.3} dx with psi = 0.3; \
-         pairing {:.3} dx with the artificial stress, {:.3} dx without",
+        "artificial stress off, largest main-bar gap at 20 ms: {gap:.3} dx with psi = 0.3 \
+         ({scene_gap:.3} dx in the scene); pairing {:.3} dx with the artificial stress, {:.3} dx \
+         without",
         pairing[0], pairing[1]
     );
     assert!(
         gap < 1.5,
         "bar particles separate with the average velocity: {gap:.3} dx"
+    );
+    assert!(
+        scene_gap < 1.5,
+        "bar particles separate in the scene: {scene_gap:.3} dx"
     );
     assert!(
         pairing[0] < 0.15 && pairing[1] > 0.25,

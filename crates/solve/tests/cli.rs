@@ -214,15 +214,13 @@ fn restart_and_thread_count_are_bit_identical() {
         fl.density.iter().zip(&rho0).any(|(a, b)| a != b),
         "the last frame's density is the solver's, not the initial one"
     );
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(a.join(rundir::SUMMARY)).unwrap()).unwrap();
-    assert_eq!(summary["particles"].as_u64(), Some(p.len() as u64));
-    assert!(summary["peak_impact_force_n"].as_f64().unwrap() > 0.0);
-    // The restarted run counts its steps from t = 0 but its rates over its own steps only.
     let json = |r: &Path| -> serde_json::Value {
         serde_json::from_str(&std::fs::read_to_string(r.join(rundir::SUMMARY)).unwrap()).unwrap()
     };
     let (sa, sb) = (json(&a), json(&b));
+    assert_eq!(sa["particles"].as_u64(), Some(p.len() as u64));
+    assert!(sa["peak_impact_force_n"].as_f64().unwrap() > 0.0);
+    // The restarted run counts its steps from t = 0 but its rates over its own steps only.
     let all = sa["steps"].as_u64().unwrap();
     assert_eq!(sa["steps_this_run"].as_u64(), Some(all));
     assert_eq!(sb["steps"].as_u64(), Some(all));
