@@ -340,7 +340,8 @@ fn k2000_run(dir: &Path, sets: &[&str]) -> std::path::PathBuf {
 /// artificial stress the bars pair up further (pairing 0.910 dx, largest gap 1.575 dx at 20 ms,
 /// 2026-12-20: drop the `tension_damage` setting below to see it), a gap that is the pairing,
 /// not the average velocity; the scene itself (fixed crack, artificial stress) is held to the
-/// same 1.5 dx (1.059 dx at 20 ms, 2026-12-20; 1.170 dx for the crack reading without it).
+/// same 1.5 dx (1.059 dx at 20 ms, 2026-12-20, where the crack-reading run without the
+/// artificial stress had 1.170 dx).
 /// And the artificial stress of the workflow scene (docs/model.md 9.13) keeps the bottom bars'
 /// particles from pairing up in tension: without it their spacings alternate (0.85 / 1.20 dx
 /// at 25 mm, 0.6 / 1.5 dx at 16.7 mm; docs/validation.md).

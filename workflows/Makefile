@@ -43,8 +43,8 @@ endef
 K2000_LEVELS := 0.005,0.01
 S800_LEVELS  := 0.004,0.008,0.011
 
-# The main command: 25 mm particles, half model, long enough for the peak (about 29 ms with
-# the fixed crack at 25 mm: 28.8 ms) and the rebound after it.
+# The main command: 25 mm particles, half model, long enough for the peak (28.8 ms with the
+# fixed crack) and the rebound after it.
 # QUICK_END and QUICK_EXTRA let tests run shorter or with more checkpoints.
 QUICK_END ?= 0.04
 QUICK_EXTRA ?=
