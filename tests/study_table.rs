@@ -3,6 +3,7 @@
 //! non-monotone sequence must be refused rather than extrapolated, and every run's error against
 //! the limit goes into the table and `pareto.csv`. A study split over two output folders, the
 //! older one's rows carried in its `rows.txt`, gives the table of one folder holding every run.
+//! Uneven refinement ratios (25 / 16.7 / 10 mm) give their order and limit too.
 
 use std::fs;
 use std::path::Path;
@@ -140,4 +141,22 @@ fn earlier_rows_complete_a_study_split_over_two_folders() {
     );
     // Without them the study has two resolutions and no extrapolation.
     assert!(run_table(first.path(), &[]).contains("fewer than three resolution runs"));
+}
+
+#[test]
+fn uneven_refinement_ratios_recover_order_and_limit() {
+    // The fixed-crack study's resolutions, 25 / 16.7 / 10 mm (ratios 1.5 and 1.67), with
+    // peak = 0.07 - 0.5 dx^1.5: the bisection must find p = 1.5 and 70 mm, not assume one ratio.
+    let dir = tempfile::tempdir().unwrap();
+    for dx in ["0.01", "0.0166666666666667", "0.025"] {
+        let h: f64 = dx.parse().unwrap();
+        case(dir.path(), dx, 0.07 - 0.5 * h.powf(1.5));
+    }
+    let t = run_table(dir.path(), &[]);
+    assert!(
+        t.contains("observed order p = 1.50, extrapolated peak 70.00 mm"),
+        "{t}"
+    );
+    // 0.07 - 0.5 * 0.025^1.5 = 68.02 mm, 2.8 % below the limit.
+    assert!(t.contains("| 0.025 | 68.02 | -2.8 % |"), "{t}");
 }
