@@ -3,7 +3,8 @@
 //! non-monotone sequence must be refused rather than extrapolated, and every run's error against
 //! the limit goes into the table and `pareto.csv`. A study split over two output folders, the
 //! older one's rows carried in its `rows.txt`, gives the table of one folder holding every run.
-//! Uneven refinement ratios (25 / 16.7 / 10 mm) give their order and limit too.
+//! Uneven refinement ratios (25 / 16.7 / 10 mm) give their order and limit too, and an earlier
+//! row without a wall time ("-") is printed as such and kept out of `pareto.csv`.
 
 use std::fs;
 use std::path::Path;
@@ -159,4 +160,31 @@ fn uneven_refinement_ratios_recover_order_and_limit() {
     );
     // 0.07 - 0.5 * 0.025^1.5 = 68.02 mm, 2.8 % below the limit.
     assert!(t.contains("| 0.025 | 68.02 | -2.8 % |"), "{t}");
+}
+
+#[test]
+fn an_untimed_earlier_row_has_no_wall_time_and_no_pareto_point() {
+    // A run made in pieces (restarted on other days) has no one wall time: its row says "-",
+    // the table prints "-" (not 0.0 s) and pareto.csv leaves it out rather than at 0 s.
+    let dir = tempfile::tempdir().unwrap();
+    case(dir.path(), "0.02", 0.104);
+    case(dir.path(), "0.04", 0.108);
+    let rows = dir.path().join("earlier.txt");
+    fs::write(
+        &rows,
+        "dx0.01_eta1.3_cfl0.3 10 20 - - 0.102 0.04 0.102 1e-4 -\n",
+    )
+    .unwrap();
+    let t = run_table(dir.path(), &[rows.as_path()]);
+    assert!(
+        t.contains("| dx0.01_eta1.3_cfl0.3 | 10 | 20 | - | - | 102.00 |"),
+        "{t}"
+    );
+    assert!(t.contains("| 0.01 | 102.00 | +2.0 % | - |"), "{t}");
+    assert!(t.contains("extrapolated peak 100.00 mm"), "{t}");
+    assert_eq!(
+        fs::read_to_string(dir.path().join("pareto.csv")).unwrap(),
+        "case,wall_s,peak_m,error\ndx0.02_eta1.3_cfl0.3,3.0,0.104,0.04\n\
+         dx0.04_eta1.3_cfl0.3,3.0,0.108,0.08\n"
+    );
 }

@@ -15,6 +15,8 @@
 # residual_m max_energy_error eroded) is also written to OUT/rows.txt, so that a study spread
 # over machines can carry the rows of runs it no longer has: the rows of each EARLIER_ROWS file
 # (lines starting with # are comments) join the table unless OUT has a run of the same name.
+# An earlier row may give its wall_s and particle_steps_per_s as "-" (a run made in pieces, not
+# timed as one): the table prints "-" and pareto.csv leaves the row out.
 set -eu
 out=${1:-out}
 [ $# -gt 0 ] && shift
@@ -69,7 +71,8 @@ echo "|---|---|---|---|---|---|---|---|---|---|---|"
 same='^dx[0-9.]+_eta[0-9.]+_cfl[0-9.]+(_quarter|_corrected)?$'
 sort -k1,1 "$rows" | awk -v finf="$finf" -v same="$same" '{
     err = (finf == "none") ? "-" : ($1 !~ same) ? "(other model)" : sprintf("%+.1f %%", 100 * ($6 - finf) / finf);
-    printf "| %s | %d | %d | %.1f | %.3g | %.2f | %.2f | %.2f | %s | %.1e | %s |\n", $1, $2, $3, $4, $5, 1e3*$6, 1e3*$7, 1e3*$8, $10, $9, err }'
+    wall = ($4 == "-") ? "-" : sprintf("%.1f", $4); pss = ($5 == "-") ? "-" : sprintf("%.3g", $5);
+    printf "| %s | %d | %d | %s | %s | %.2f | %.2f | %.2f | %s | %.1e | %s |\n", $1, $2, $3, wall, pss, 1e3*$6, 1e3*$7, 1e3*$8, $10, $9, err }'
 if [ "$status" = ok ]; then
     printf '\nRichardson from dx = %s, %s, %s m: observed order p = %.2f, extrapolated peak %.2f mm.\n\n' \
         "$h1" "$h2" "$h3" "$p" "$(awk -v f="$finf" 'BEGIN { print 1e3 * f }')"
@@ -78,10 +81,11 @@ if [ "$status" = ok ]; then
     # Coarsest first.
     for run in "$h3 $f3 $w3" "$h2 $f2 $w2" "$h1 $f1 $w1"; do
         awk -v run="$run" -v finf="$finf" 'BEGIN { split(run, r, " ")
-            printf "| %s | %.2f | %+.1f %% | %.1f |\n", r[1], 1e3*r[2], 100*(r[2]-finf)/finf, r[3] }'
+            wall = (r[3] == "-") ? "-" : sprintf("%.1f", r[3])
+            printf "| %s | %.2f | %+.1f %% | %s |\n", r[1], 1e3*r[2], 100*(r[2]-finf)/finf, wall }'
     done
     { echo "case,wall_s,peak_m,error"
-      sort -k1,1 "$rows" | awk -v finf="$finf" -v same="$same" '$1 ~ same { printf "%s,%s,%s,%.6g\n", $1, $4, $6, ($6 - finf) / finf }'
+      sort -k1,1 "$rows" | awk -v finf="$finf" -v same="$same" '$1 ~ same && $4 != "-" { printf "%s,%s,%s,%.6g\n", $1, $4, $6, ($6 - finf) / finf }'
     } > "$out/pareto.csv"
 else
     printf '\n%s\n' "${rich#no }"
