@@ -30,6 +30,11 @@ K2000 section (150 x 250 mm) unless given.
                                    density), as `numerics.stress_form` has it; no viscosity;
                                    EPS > 0: with Monaghan's artificial stress of that epsilon
                                    (n = 4), as `model.artificial_stress` adds it
+  probe.py column RUN DX           the mid-span particle column (initial x < DX) in 50 mm bands of
+                                   initial height: concrete particles, how many eroded, how many
+                                   with a tension damage above 0.5, mean sigma_xx (MPa)
+  probe.py reaction RUN MS [FROM]  means of support_force_n (kN) over windows of MS ms from FROM ms
+                                   (default 0) in RUN/history.csv, whole windows only, and the deflection at the end
 """
 import glob
 import sys
@@ -203,6 +208,35 @@ def pairs(run, dx, eta=1.3, eps=0.0, form="volume", depth=0.25):
         print(name, " | ".join(out))
 
 
+def column(run, dx, depth=0.25, band=0.05):
+    for name, x0, d in frames(run):
+        concrete = (d["material"].ravel() == 0) & (x0[:, 0] < dx)
+        sxx = d["stress"].reshape(-1, 3, 3)[:, 0, 0]
+        eroded = d["eroded"].ravel() > 0
+        cracked = d["damage_tension"].reshape(len(sxx), -1).max(axis=1) > 0.5
+        out = []
+        for lo in np.arange(0.0, depth - 1e-9, band):
+            s = concrete & (x0[:, 2] >= lo) & (x0[:, 2] < lo + band)
+            out.append("%.0f-%.0f mm: %d, eroded %d, d>0.5 %d, sxx %.1f" % (
+                lo * 1e3, (lo + band) * 1e3, s.sum(), (s & eroded).sum(), (s & cracked).sum(),
+                sxx[s].mean() / 1e6 if s.any() else 0.0))
+        print(name, " | ".join(out))
+
+
+def reaction(run, window_ms, from_ms=0.0):
+    h = np.genfromtxt(run + "/history.csv", delimiter=",", names=True)
+    t, f = h["time_s"] * 1e3, h["support_force_n"] / 1e3
+    out = []
+    lo = from_ms
+    while lo + window_ms <= t[-1] + 1e-6:  # whole windows only
+        s = (t >= lo) & (t < lo + window_ms)
+        out.append("%g-%g ms %.1f" % (lo, lo + window_ms, f[s].mean()))
+        lo += window_ms
+    print("support reaction (kN):", ", ".join(out))
+    print("at %.3f ms: %.2f mm, impactor %.3f m/s" % (
+        t[-1], h["midspan_disp_m"][-1] * 1e3, h["impactor_vel_mps"][-1]))
+
+
 if __name__ == "__main__":
     cmd, args = sys.argv[1], sys.argv[2:]
     if cmd == "yielded":
@@ -219,6 +253,10 @@ if __name__ == "__main__":
         overstrength(args[0])
     elif cmd == "bars":
         bars(args[0], float(args[1]))
+    elif cmd == "column":
+        column(args[0], float(args[1]))
+    elif cmd == "reaction":
+        reaction(args[0], *map(float, args[1:3]))
     elif cmd == "pairs":
         pairs(args[0], float(args[1]), *map(float, args[2:4]), *args[4:5])
     else:
