@@ -57,6 +57,7 @@ pub struct FrameInfo {
 /// What was written, for the command's report.
 #[derive(Debug, Default)]
 pub struct PostReport {
+    /// The file numbers of the frames converted to VTU.
     pub vtu_frames: Vec<usize>,
     pub files: Vec<PathBuf>,
     pub crack_maps: Vec<CrackState>,
@@ -187,7 +188,7 @@ pub fn post_run(root: &Path, opts: &PostOptions) -> Result<PostReport> {
     let (infos, converted) = match &opts.frames {
         FrameSelection::All => {
             let infos = map_frames(&run, &all, |i, f| {
-                vtk::write_frame(f, i, levels, &vtk_dir)?;
+                vtk::write_frame(f, run.frame_number(i), levels, &vtk_dir)?;
                 Ok(info(f))
             })?;
             check_time_order(&run, &infos)?;
@@ -196,19 +197,24 @@ pub fn post_run(root: &Path, opts: &PostOptions) -> Result<PostReport> {
         sel => {
             let (infos, chosen) = frames_and_choice(&run, sel)?;
             map_frames(&run, &chosen, |i, f| {
-                vtk::write_frame(f, i, levels, &vtk_dir).map(|_| ())
+                vtk::write_frame(f, run.frame_number(i), levels, &vtk_dir).map(|_| ())
             })?;
             (infos, chosen)
         }
     };
     let mut report = PostReport {
-        vtu_frames: converted.clone(),
+        vtu_frames: converted.iter().map(|&i| run.frame_number(i)).collect(),
         ..Default::default()
     };
-    report
-        .files
-        .extend(converted.iter().map(|&i| vtk::frame_vtu_path(&vtk_dir, i)));
-    let series: Vec<(usize, f64)> = converted.iter().map(|&i| (i, infos[i].time)).collect();
+    report.files.extend(
+        converted
+            .iter()
+            .map(|&i| vtk::frame_vtu_path(&vtk_dir, run.frame_number(i))),
+    );
+    let series: Vec<(usize, f64)> = converted
+        .iter()
+        .map(|&i| (run.frame_number(i), infos[i].time))
+        .collect();
     report.files.push(vtk::write_series(&vtk_dir, &series)?);
     vtk::write_material_names(&vtk_dir, &infos[0].material_names)?;
     report.files.push(vtk_dir.join("materials.csv"));
@@ -228,7 +234,7 @@ pub fn post_run(root: &Path, opts: &PostOptions) -> Result<PostReport> {
     ];
     for (stem, what, index) in maps {
         let frame = read_frame(&run.frames[index])?;
-        let state = CrackState::classify(&frame, index, levels);
+        let state = CrackState::classify(&frame, run.frame_number(index), levels);
         let base = crack_dir.join(format!("crack_{stem}"));
         let (png, vtu, csv) = (
             base.with_extension("png"),

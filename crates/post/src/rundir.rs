@@ -1,7 +1,9 @@
 //! Opening and checking a run directory written by `rcsph-solve`.
 //!
 //! Layout (from `rcsph_exchange::frame::rundir`): `RUN/history.csv`, `RUN/frames/frame_NNNNNN.bin`
-//! numbered from 0 in time order. Everything is checked before it is used, and every problem is
+//! numbered in time order without gaps: from 0 for a run from the start, from the restart's
+//! next frame for a run restarted into a fresh directory (`rcsph-solve --restart CKPT -o NEW`
+//! carries the frame numbering on, so NEW's first frame may be frame 5). Everything is checked before it is used, and every problem is
 //! reported as [`PostError::Input`] naming the file and what is wrong with it.
 
 use crate::error::{PostError, Result};
@@ -15,8 +17,11 @@ use std::path::{Path, PathBuf};
 pub struct RunDir {
     pub root: PathBuf,
     pub history: History,
-    /// `frames[i]` is the path of frame `i`; the numbering has no gaps.
+    /// `frames[i]` is the path of the directory's `i`-th frame, whose file number is
+    /// `first_frame + i`; the numbering has no gaps.
     pub frames: Vec<PathBuf>,
+    /// The file number of `frames[0]`: 0, or later in a directory a restart wrote.
+    pub first_frame: usize,
 }
 
 impl RunDir {
@@ -31,12 +36,19 @@ impl RunDir {
             return Err(PostError::input(root, format!("run directory {what}")));
         }
         let history = History::read(&root.join(rundir::HISTORY))?;
-        let frames = list_frames(root)?;
+        let (first_frame, frames) = list_frames(root)?;
         Ok(RunDir {
             root: root.to_path_buf(),
             history,
             frames,
+            first_frame,
         })
+    }
+
+    /// The file number of the directory's `i`-th frame (what its VTU file is named after, so
+    /// that `frame_0005.vtu` is the solver's `frame_000005.bin` in any directory).
+    pub fn frame_number(&self, i: usize) -> usize {
+        self.first_frame + i
     }
 
     pub fn vtk_dir(&self) -> PathBuf {
@@ -44,8 +56,9 @@ impl RunDir {
     }
 }
 
-/// The frame files of `root`, in index order, checked to be numbered 0, 1, 2, ... without gaps.
-fn list_frames(root: &Path) -> Result<Vec<PathBuf>> {
+/// The frame files of `root` in index order and the number of the first, checked to be numbered
+/// k, k + 1, k + 2, ... without gaps (k = 0 unless a restart wrote the directory).
+fn list_frames(root: &Path) -> Result<(usize, Vec<PathBuf>)> {
     let dir = root.join(rundir::FRAMES);
     let entries = std::fs::read_dir(&dir).map_err(|e| {
         PostError::input(
@@ -79,18 +92,24 @@ fn list_frames(root: &Path) -> Result<Vec<PathBuf>> {
         ));
     }
     indices.sort_unstable();
-    for (expected, &found) in indices.iter().enumerate() {
+    let first = indices[0];
+    for (k, &found) in indices.iter().enumerate() {
+        let expected = first + k;
         if found != expected {
             return Err(PostError::input(
                 &rundir::frame_path(root, expected),
-                format!("missing: frames are numbered from 0 without gaps, but the next one found is frame {found}"),
+                format!(
+                    "missing: frames are numbered without gaps (this folder's from {first}), but \
+                     the next one found is frame {found}"
+                ),
             ));
         }
     }
-    Ok(indices
+    let paths = indices
         .iter()
         .map(|&i| rundir::frame_path(root, i))
-        .collect())
+        .collect();
+    Ok((first, paths))
 }
 
 /// Reads a frame and checks it is usable: the codec's header and checksum, equal array

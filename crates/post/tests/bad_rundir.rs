@@ -63,6 +63,16 @@ fn bad_run_directories_exit_2_with_a_named_file() {
     std::fs::remove_file(rundir::frame_path(&run, 1)).unwrap();
     expect_bad(&[&s(&run)], &["gap/frames/frame_000001.bin", "missing"]);
 
+    // A restarted directory's frames may start later, but not skip one either.
+    let run = fresh(d, "late_gap");
+    for i in [0, 1, 3] {
+        std::fs::remove_file(rundir::frame_path(&run, i)).unwrap();
+    }
+    expect_bad(
+        &[&s(&run)],
+        &["late_gap/frames/frame_000003.bin", "missing", "from 2"],
+    );
+
     let run = fresh(d, "truncated");
     let f = rundir::frame_path(&run, 3);
     let bytes = std::fs::read(&f).unwrap();

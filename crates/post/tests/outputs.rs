@@ -301,3 +301,43 @@ fn sections_sum_the_columns_stresses() {
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("x = 3"), "{}", stderr(&o));
 }
+
+/// `rcsph-solve --restart CKPT -o NEW` carries the frame numbering on, so NEW's frames may start
+/// at frame 2: post takes them under their own numbers, and each output equals the one the
+/// uninterrupted directory gives for the same frame.
+#[test]
+fn a_directory_whose_frames_start_later_is_posted_under_its_frame_numbers() {
+    let dir = tempfile::tempdir().unwrap();
+    let (whole, restarted) = (dir.path().join("whole"), dir.path().join("restarted"));
+    let beam = Beam::MEDIUM;
+    write_run(&whole, beam);
+    write_run(&restarted, beam);
+    for i in 0..2 {
+        std::fs::remove_file(rcsph_exchange::frame::rundir::frame_path(&restarted, i)).unwrap();
+    }
+    run_ok(&[whole.to_str().unwrap()]);
+    let out = run_ok(&[restarted.to_str().unwrap()]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("converted 3 frame(s)"), "{stdout}");
+    for i in 0..2 {
+        assert!(!restarted.join(format!("vtk/frame_{i:04}.vtu")).exists());
+    }
+    for i in 2..5 {
+        let name = format!("vtk/frame_{i:04}.vtu");
+        assert_eq!(
+            std::fs::read(restarted.join(&name)).unwrap(),
+            std::fs::read(whole.join(&name)).unwrap(),
+            "{name}"
+        );
+    }
+    let pvd = std::fs::read_to_string(restarted.join("vtk/series.pvd")).unwrap();
+    assert_eq!(pvd.matches("<DataSet ").count(), 3);
+    assert!(
+        pvd.contains("frame_0002.vtu") && !pvd.contains("frame_0001.vtu"),
+        "{pvd}"
+    );
+    assert_eq!(
+        std::fs::read(restarted.join("cracks/crack_last.csv")).unwrap(),
+        std::fs::read(whole.join("cracks/crack_last.csv")).unwrap()
+    );
+}
