@@ -8,6 +8,7 @@
 #   make -C workflows/study corrected             25 and 16.7 mm with the corrected kernel gradient
 #   make -C workflows/study tensionoff elastic    25, 16.7, 12.5 mm without tension damage / elastic
 #   make -C workflows/study barcells              10 mm with composite instead of steel-only bar cells
+#   make -C workflows/study barsteel              12.5 mm with steel-only instead of composite bar cells
 #   make -C workflows/study table                 out/table.md from every finished run
 #   make -C workflows/study table EARLIER=F       ... and the rows in F of runs out/ no longer has
 #   make -C workflows/study figures               history overlays, out/*.png, copied to docs/figures/study_*
@@ -34,7 +35,7 @@ DXS     ?= 0.025 0.0166666666666667 0.0125
 ETAS    ?= 1.2 1.5
 CFLS    ?= 0.1 0.5
 
-.PHONY: resolution eta cfl noerosion quarter impactor corrected tensionoff elastic barcells table figures pareto tools
+.PHONY: resolution eta cfl noerosion quarter impactor corrected tensionoff elastic barcells barsteel table figures pareto tools
 .SECONDARY:
 .DELETE_ON_ERROR:
 
@@ -111,24 +112,36 @@ $(eval $(call boxcase,steelbox,))
 $(eval $(call boxcase,steelboxcontact,model.body_interaction="contact"))
 impactor: $(foreach c,rigidflat steelbox steelboxcontact,$(OUT)/$(call name,0.025,1.3,0.3)_$(c)/run/summary.json)
 
-# The 10 mm beam with its D13 bars drawn as 11 mm bars of the same E A, fy A and mass per
-# length (E, fy and density times (13/11)^2), to 20 ms: at 10 mm a D13 bar overfills its cell
-# (f = 1.33) and is a steel-only von Mises particle; an 11 mm one (f = 0.95) is a composite cell
-# whose steel carries stress along the bar (docs/model.md 9.14), as D13 is from 25 to 12.5 mm.
-BAR11 := $(OUT)/$(call name,0.01,1.3,0.3)_bar11
-$(OUT)/bar11.toml: $(SCENE)
-	@mkdir -p $(@D)
-	awk -v r="$$(awk 'BEGIN { printf "%.10f", (13 / 11) ^ 2 }')" ' \
+# $(call barcase,D,DX,END,EVERY,SETTINGS): the beam with its D13 bars drawn as D mm bars of the
+# same E A, fy A and mass per length (E, fy and density times (13/D)^2), at DX to END with frames
+# and checkpoints every EVERY seconds; the case is $(OUT)/dxDX_eta1.3_cfl0.3_barD.
+define barcase
+$(OUT)/bar$(1).toml: $(SCENE)
+	@mkdir -p $$(@D)
+	awk -v d="0.0$(1)" -v r="$$$$(awk 'BEGIN { printf "%.10f", (13 / $(1)) ^ 2 }')" ' \
 	  /^\[\[beam.bars\]\]/ { bar = 1 } /^\[/ && !/^\[\[beam.bars\]\]/ { bar = 0 } \
-	  bar && /^diameter/ { print "diameter = 0.011"; next } bar && /^material/ { print "material = \"bar13\""; next } \
+	  bar && /^diameter/ { print "diameter = " d; next } bar && /^material/ { print "material = \"bar13\""; next } \
 	  { print } \
-	  END { printf "\n[materials.bar13]\nmodel = \"von_mises\"\ndensity = %.6f\nyoungs_modulus = %.6e\npoisson_ratio = 0.3\nyield_stress = %.6e\n", 7850 * r, 202e9 * r, 366e6 * r }' $< > $@
-$(BAR11)/particles.bin: $(OUT)/bar11.toml | tools
-	@mkdir -p $(@D)
-	$(BIN)/rcsph-prep $< -o $@ --set numerics.dx=0.01 --set numerics.end_time=0.02 --set output.frame_every=0.0025 --set output.checkpoint_every=0.0025
-$(BAR11)/run/summary.json: $(BAR11)/particles.bin
-	$(ROOT)/workflows/solve-or-resume.sh $(BIN)/rcsph-solve $< $(BAR11)/run --threads $(THREADS) --quiet
-barcells: $(BAR11)/run/summary.json
+	  END { printf "\n[materials.bar13]\nmodel = \"von_mises\"\ndensity = %.6f\nyoungs_modulus = %.6e\npoisson_ratio = 0.3\nyield_stress = %.6e\n", 7850 * r, 202e9 * r, 366e6 * r }' $$< > $$@
+$(OUT)/$(call name,$(2),1.3,0.3)_bar$(1)/particles.bin: $(OUT)/bar$(1).toml | tools
+	@mkdir -p $$(@D)
+	$(BIN)/rcsph-prep $$< -o $$@ --set numerics.dx=$(2) --set numerics.end_time=$(3) --set output.frame_every=$(4) --set output.checkpoint_every=$(4) $(foreach s,$(5),--set $(s))
+$(OUT)/$(call name,$(2),1.3,0.3)_bar$(1)/run/summary.json: $(OUT)/$(call name,$(2),1.3,0.3)_bar$(1)/particles.bin
+	$(ROOT)/workflows/solve-or-resume.sh $(BIN)/rcsph-solve $$< $$(@D) --threads $(THREADS) --quiet
+endef
+
+# The 10 mm beam with 11 mm bars, to 20 ms: at 10 mm a D13 bar overfills its cell (f = 1.33)
+# and is a steel-only von Mises particle; an 11 mm one (f = 0.95) is a composite cell whose
+# steel carries stress along the bar (docs/model.md 9.14), as D13 is from 25 to 12.5 mm.
+$(eval $(call barcase,11,0.01,0.02,0.0025,))
+barcells: $(OUT)/$(call name,0.01,1.3,0.3)_bar11/run/summary.json
+
+# The 12.5 mm beam the other way round: 15 mm bars overfill their cells (steel-only particles)
+# where D13 is a composite cell (docs/tradeoffs.md, "12.5 mm with the fixed crack"); the links
+# move in to 26.5 mm cover so that they still clear the wider bars. To BAR15_END.
+BAR15_END ?= 0.036
+$(eval $(call barcase,15,0.0125,$(BAR15_END),0.005,beam.stirrups.cover=0.0265))
+barsteel: $(OUT)/$(call name,0.0125,1.3,0.3)_bar15/run/summary.json
 
 resolution: $(foreach c,$(RES_CASES),$(OUT)/$(c)/run/summary.json)
 noerosion: $(foreach c,$(NOERO_CASES),$(OUT)/$(c)/run/summary.json)
