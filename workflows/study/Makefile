@@ -8,7 +8,8 @@
 #   make -C workflows/study corrected             25 and 16.7 mm with the corrected kernel gradient
 #   make -C workflows/study tensionoff elastic    25, 16.7, 12.5 mm without tension damage / elastic
 #   make -C workflows/study barcells              10 mm with composite instead of steel-only bar cells
-#   make -C workflows/study barsteel              12.5 mm with steel-only instead of composite bar cells
+#   make -C workflows/study barsteel              12.5 mm with 15 mm steel-only bars
+#   make -C workflows/study composite             12.5 mm with composite D13 bar cells (the reading before 9.19)
 #   make -C workflows/study table                 out/table.md from every finished run
 #   make -C workflows/study table EARLIER=F       ... and the rows in F of runs out/ no longer has
 #   make -C workflows/study figures               history overlays, out/*.png, copied to docs/figures/study_*
@@ -35,7 +36,7 @@ DXS     ?= 0.025 0.0166666666666667 0.0125
 ETAS    ?= 1.2 1.5
 CFLS    ?= 0.1 0.5
 
-.PHONY: resolution eta cfl noerosion quarter impactor corrected tensionoff elastic barcells barsteel table figures pareto tools
+.PHONY: resolution eta cfl noerosion quarter impactor corrected tensionoff elastic barcells barsteel composite table figures pareto tools
 .SECONDARY:
 .DELETE_ON_ERROR:
 
@@ -63,6 +64,11 @@ $(foreach c,$(CFLS),$(eval $(call case,$(call name,0.025,1.3,$(c)),numerics.dx=0
 NOERO_DXS ?= 0.025 0.0166666666666667
 NOERO_CASES := $(foreach d,$(NOERO_DXS),$(call name,$(d),1.3,0.3)_noerosion)
 $(foreach d,$(NOERO_DXS),$(eval $(call case,$(call name,$(d),1.3,0.3)_noerosion,numerics.dx=$(d) model.erosion=false)))
+
+# 12.5 mm with the D13 bars as composite cells (steel fraction 0.85), the reading before
+# docs/model.md 9.19: the run of docs/tradeoffs.md, "12.5 mm with the fixed crack".
+$(eval $(call case,$(call name,0.0125,1.3,0.3)_composite,numerics.dx=0.0125 model.steel_cell_fraction=1.0))
+composite: $(OUT)/$(call name,0.0125,1.3,0.3)_composite/run/summary.json
 
 # The corrected kernel gradient (numerics.kernel_correction, docs/model.md 15).
 CORR_DXS ?= 0.025 0.0166666666666667
@@ -131,14 +137,16 @@ $(OUT)/$(call name,$(2),1.3,0.3)_bar$(1)/run/summary.json: $(OUT)/$(call name,$(
 endef
 
 # The 10 mm beam with 11 mm bars, to 20 ms: at 10 mm a D13 bar overfills its cell (f = 1.33)
-# and is a steel-only von Mises particle; an 11 mm one (f = 0.95) is a composite cell whose
-# steel carries stress along the bar (docs/model.md 9.14), as D13 is from 25 to 12.5 mm.
-$(eval $(call barcase,11,0.01,0.02,0.0025,))
+# and is a steel-only von Mises particle; an 11 mm one (f = 0.95) is, with the steel cell
+# fraction at 1, a composite cell whose steel carries stress along the bar (docs/model.md 9.14),
+# as D13 was from 25 to 12.5 mm before docs/model.md 9.19.
+$(eval $(call barcase,11,0.01,0.02,0.0025,model.steel_cell_fraction=1.0))
 barcells: $(OUT)/$(call name,0.01,1.3,0.3)_bar11/run/summary.json
 
 # The 12.5 mm beam the other way round: 15 mm bars overfill their cells (steel-only particles)
-# where D13 is a composite cell (docs/tradeoffs.md, "12.5 mm with the fixed crack"); the links
-# move in to 26.5 mm cover so that they still clear the wider bars. To BAR15_END.
+# where D13 was a composite cell (docs/tradeoffs.md, "12.5 mm with the fixed crack"); the links
+# move in to 26.5 mm cover so that they still clear the wider bars. To BAR15_END. Since
+# docs/model.md 9.19 the D13 bars are steel alone at 12.5 mm too.
 BAR15_END ?= 0.036
 $(eval $(call barcase,15,0.0125,$(BAR15_END),0.005,beam.stirrups.cover=0.0265))
 barsteel: $(OUT)/$(call name,0.0125,1.3,0.3)_bar15/run/summary.json

@@ -79,7 +79,7 @@ pub fn build(b: &Beam, scene: &Scene, draft: &mut Draft, label: &str) -> Result<
             &bar.material,
             spec,
             f,
-            rebar::matrix(f, &b.material),
+            rebar::matrix(f, scene.model.steel_cell_fraction, &b.material),
             Some(rebar::axis(0)),
         );
         for ix in 0..nx {
@@ -151,7 +151,7 @@ pub fn build(b: &Beam, scene: &Scene, draft: &mut Draft, label: &str) -> Result<
                     &s.material,
                     spec,
                     f,
-                    rebar::matrix(f, &b.material),
+                    rebar::matrix(f, scene.model.steel_cell_fraction, &b.material),
                     Some(rebar::axis(along)),
                 );
                 for &(ix, n) in sec.iter() {

@@ -62,10 +62,12 @@ pub fn scale(diameter: f64, n_section: usize, dx: f64) -> f64 {
 }
 
 /// The matrix of a bar cell of steel fraction `scale`: the beam material `beam_material` where
-/// the steel does not fill the cell (`scale < 1`), none where it fills or overfills it (then the
-/// particle is scaled steel alone, as a bar larger than a cell has no concrete inside).
-pub fn matrix(scale: f64, beam_material: &str) -> Option<&str> {
-    (scale < 1.0).then_some(beam_material)
+/// the steel fills less than `steel_from` of the cell (`model.steel_cell_fraction`, at most 1),
+/// none where it fills more (then the particle is scaled steel alone: a bar larger than a cell
+/// has no concrete inside, and a cell that is mostly axial steel is too soft across the bar to
+/// hold it, docs/model.md 9.19).
+pub fn matrix(scale: f64, steel_from: f64, beam_material: &str) -> Option<&str> {
+    (scale < steel_from.min(1.0)).then_some(beam_material)
 }
 
 /// Unit vector of lattice axis `along` (0 = x, 1 = y, 2 = z): the direction of a main bar

@@ -142,9 +142,11 @@ pub fn render(p: &Prepared) -> String {
             w,
             "rebar (full model): each bar and link leg has its own steel instance with scale = A_bar / (n dx^2),\n\
              \x20 n = particles in its cross-section; E, strengths and density of the steel are scaled, so E A, fy A\n\
-             \x20 and steel mass per length are the real bar's. Where scale < 1 the rest of each cell is the beam's\n\
-             \x20 concrete, bonded to the steel (composite particle: stress, density and stiffness by the rule of\n\
-             \x20 mixtures). EA and fyA: weakest cross-section; mass: the steel part."
+             \x20 and steel mass per length are the real bar's. Where scale < {} (model.steel_cell_fraction) the\n\
+             \x20 rest of each cell is the beam's concrete, bonded to the steel (composite particle: stress, density\n\
+             \x20 and stiffness by the rule of mixtures); from it on the cell is scaled steel alone. EA and fyA:\n\
+             \x20 weakest cross-section; mass: the steel part.",
+            sc.model.steel_cell_fraction
         );
         let _ = writeln!(
             w,

@@ -360,15 +360,77 @@ fn beam_keeps_its_nominal_mass_with_composite_rebar_cells() {
             p.full_mass,
             p.nominal_mass
         );
-        // Every bar and link cell below a full steel area is steel plus the beam's concrete.
+        // Every bar and link cell below half a steel area (model.steel_cell_fraction) is steel
+        // plus the beam's concrete.
         for k in (0..s.len()).filter(|&k| s.tag[k].is_rebar()) {
             let inst = &s.materials[s.material[k] as usize];
             assert_eq!(
                 inst.matrix.as_deref(),
-                (inst.scale < 1.0).then_some("concrete"),
+                (inst.scale < 0.5).then_some("concrete"),
                 "dx {dx}: {}",
                 inst.label()
             );
         }
+    }
+}
+
+/// `model.steel_cell_fraction` (default 0.5, docs/model.md 9.19): the K2000 D13 bars, steel
+/// fraction 0.85 at dx = 12.5 mm, are scaled steel alone by default and composite cells with
+/// the fraction at 1 (the reading before); at 16.7 mm (0.48) they are composite either way, and
+/// the links (at most 0.18) always; the bars' E A, fy A and steel mass do not change.
+#[test]
+fn mostly_steel_cells_are_steel_alone_from_the_steel_cell_fraction() {
+    let bars = |p: &rcsph_prep::Prepared| -> Vec<(f64, Option<String>, f64)> {
+        let s = &p.set;
+        let mut seen: Vec<(f64, Option<String>, f64)> = Vec::new();
+        for k in (0..s.len()).filter(|&k| s.tag[k] == Tag::MainBar) {
+            let inst = &s.materials[s.material[k] as usize];
+            let row = (inst.scale, inst.matrix.clone(), 0.0);
+            if !seen.iter().any(|r| r.0 == row.0 && r.1 == row.1) {
+                seen.push(row);
+            }
+        }
+        for r in &mut seen {
+            r.2 = p
+                .rebar
+                .iter()
+                .filter(|b| b.kind == RebarKind::MainBar)
+                .map(|b| b.ea)
+                .sum();
+        }
+        seen
+    };
+    let links_composite = |p: &rcsph_prep::Prepared| {
+        let s = &p.set;
+        (0..s.len()).filter(|&k| s.tag[k] == Tag::Stirrup).all(|k| {
+            let inst = &s.materials[s.material[k] as usize];
+            inst.scale < 0.2 && inst.matrix.as_deref() == Some("concrete")
+        })
+    };
+    let at = |dx: &str, extra: &[&str]| {
+        let mut set = vec![format!("numerics.dx={dx}")];
+        set.extend(extra.iter().map(|s| s.to_string()));
+        let refs: Vec<&str> = set.iter().map(|s| s.as_str()).collect();
+        prep("k2000-4.4.toml", &refs)
+    };
+    let default = at("0.0125", &[]);
+    let before = at("0.0125", &["model.steel_cell_fraction=1.0"]);
+    let coarse = at("0.0166666666666667", &[]);
+    let (d, b, c) = (bars(&default), bars(&before), bars(&coarse));
+    assert_eq!(d.len(), 1, "{d:?}");
+    assert!((d[0].0 - 0.8495).abs() < 1e-4 && d[0].1.is_none(), "{d:?}");
+    assert_eq!(b.len(), 1, "{b:?}");
+    assert!(
+        b[0].0 == d[0].0 && b[0].1.as_deref() == Some("concrete"),
+        "{b:?}"
+    );
+    assert_eq!(d[0].2, b[0].2, "E A of the bars");
+    assert_eq!(c.len(), 1, "{c:?}");
+    assert!(
+        c[0].0 < 0.5 && c[0].1.as_deref() == Some("concrete"),
+        "{c:?}"
+    );
+    for p in [&default, &before, &coarse] {
+        assert!(links_composite(p));
     }
 }

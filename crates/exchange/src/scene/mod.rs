@@ -185,6 +185,10 @@ pub struct Model {
     /// its bar only, as a bar does (1-D von Mises); off, it takes the cell's full strain tensor
     /// (iso-strain 3-D von Mises, the reading before; docs/model.md 9.14).
     pub axial_bars: bool,
+    /// The steel fraction from which a rebar cell is scaled steel alone instead of a composite
+    /// with the beam's concrete (docs/model.md 9.19); 1 keeps every cell that the bar does not
+    /// fill a composite, the reading before.
+    pub steel_cell_fraction: f64,
     /// How the beam and the bodies act on each other.
     pub body_interaction: BodyInteraction,
     /// Plane strain across this axis: no particle moves along it. For a slab between two
@@ -211,6 +215,7 @@ impl Default for Model {
             artificial_stress_epsilon: 0.3,
             artificial_stress_n: 4.0,
             axial_bars: true,
+            steel_cell_fraction: 0.5,
             body_interaction: BodyInteraction::Kernel,
             plane_strain: None,
         }

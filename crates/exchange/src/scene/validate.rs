@@ -178,6 +178,13 @@ impl Checker<'_> {
             m.artificial_stress_epsilon,
         )?;
         self.positive("model.artificial_stress_n", m.artificial_stress_n)?;
+        self.within(
+            "model.steel_cell_fraction",
+            m.steel_cell_fraction,
+            f64::MIN_POSITIVE,
+            1.0,
+            "a steel fraction in (0, 1]",
+        )?;
         if m.crack_closure == CrackClosure::Opening
             && !matches!(
                 m.tension_damage,

@@ -1,0 +1,103 @@
+//! The concrete of one particle column of a checkpoint, with the material history a frame does
+//! not carry: cone plastic strain, crack damage, crack openings and crack axes of the fixed crack
+//! (docs/model.md 2.5, 22 history numbers: every switch on, `tension_damage = "fixed_crack"`).
+//!
+//! Why: a frame shows a particle's stress and total strain; whether a tensile strain went into
+//! a crack opening (which closes at zero stress) or into the cone's plastic strain (which comes
+//! back as compression when the strain falls) is only in the history (docs/tradeoffs.md, "12.5 mm
+//! with the fixed crack").
+//!
+//! `cargo run --release -p rcsph-solve --example checkpoint_column -- CKPT X [ZMAX]` prints a CSV
+//! row for each concrete particle whose initial x is within half a lattice spacing (the smallest
+//! gap between initial x) of X and whose initial z is at most ZMAX (default: all).
+
+use rcsph_solve::io::checkpoint;
+use std::process::ExitCode;
+
+/// Slots of the 22-number concrete history (docs/model.md 2.5).
+const KAPPA: usize = 6;
+const DAMAGE: usize = 9;
+const OPENING: usize = 12;
+const AXES: usize = 15;
+const LEN: usize = 22;
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let usage = "usage: checkpoint_column CKPT X [ZMAX]";
+    let (Some(path), Some(x)) = (
+        args.first(),
+        args.get(1).and_then(|s| s.parse::<f64>().ok()),
+    ) else {
+        eprintln!("{usage}");
+        return ExitCode::from(2);
+    };
+    let zmax = match args.get(2).map(|s| s.parse::<f64>()) {
+        None => f64::INFINITY,
+        Some(Ok(z)) => z,
+        Some(Err(_)) => {
+            eprintln!("{usage}: ZMAX must be a number (m)");
+            return ExitCode::from(2);
+        }
+    };
+    let ckpt = match checkpoint::read(std::path::Path::new(path)) {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("{e}");
+            return ExitCode::from(2);
+        }
+    };
+    let s = &ckpt.state;
+    let mut xs: Vec<f64> = s.pos0.iter().map(|p| p[0]).collect();
+    xs.sort_by(f64::total_cmp);
+    xs.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+    let dx = xs
+        .windows(2)
+        .map(|w| w[1] - w[0])
+        .fold(f64::INFINITY, f64::min);
+    println!(
+        "# {path}: t = {} s, step {}",
+        ckpt.clock.time, ckpt.clock.step
+    );
+    println!(
+        "x0,y0,z0,sxx_mpa,szz_mpa,szx_mpa,strain_xx,kappa,d1,d2,d3,open1,open2,open3,\
+         axis1_x,axis1_y,axis1_z,axis2_x,axis2_y,axis2_z,flags"
+    );
+    let mut rows = 0;
+    for i in 0..s.pos.len() {
+        let h = &s.history[s.hist_off[i]..s.hist_off[i + 1]];
+        let p0 = s.pos0[i];
+        if h.len() != LEN || (p0[0] - x).abs() > 0.5 * dx || p0[2] > zmax {
+            continue;
+        }
+        let st = &s.stress[i];
+        let mut row = format!(
+            "{},{},{},{},{},{},{},{}",
+            p0[0],
+            p0[1],
+            p0[2],
+            st[0] / 1e6,
+            st[2] / 1e6,
+            st[5] / 1e6,
+            s.strain[i][0],
+            h[KAPPA]
+        );
+        for v in h[DAMAGE..DAMAGE + 3]
+            .iter()
+            .chain(&h[OPENING..OPENING + 3])
+            .chain(&h[AXES..AXES + 6])
+        {
+            row += &format!(",{v}");
+        }
+        println!("{row},{}", s.flags[i]);
+        rows += 1;
+    }
+    if rows == 0 {
+        eprintln!(
+            "no concrete particle with the 22-number fixed-crack history within {} m of x = {x} \
+             and below z = {zmax}",
+            0.5 * dx
+        );
+        return ExitCode::from(1);
+    }
+    ExitCode::SUCCESS
+}
