@@ -9,7 +9,9 @@
 //!
 //! `cargo run --release -p rcsph-solve --example checkpoint_column -- CKPT X [ZMAX]` prints a CSV
 //! row for each concrete particle whose initial x is within half a lattice spacing (the smallest
-//! gap between initial x) of X and whose initial z is at most ZMAX (default: all).
+//! gap between initial x) of X and whose initial z is at most ZMAX (default: all), then a `#`
+//! line summing those whose first crack axis lies within 30 degrees of x: how many, how many
+//! are in compression along x, and the sum of that compression (MPa).
 
 use rcsph_solve::io::checkpoint;
 use std::process::ExitCode;
@@ -63,6 +65,7 @@ fn main() -> ExitCode {
          axis1_x,axis1_y,axis1_z,axis2_x,axis2_y,axis2_z,flags"
     );
     let mut rows = 0;
+    let (mut along_x, mut compressed, mut compression) = (0, 0, 0.0);
     for i in 0..s.pos.len() {
         let h = &s.history[s.hist_off[i]..s.hist_off[i + 1]];
         let p0 = s.pos0[i];
@@ -90,7 +93,20 @@ fn main() -> ExitCode {
         }
         println!("{row},{}", s.flags[i]);
         rows += 1;
+        let a = &h[AXES..AXES + 3];
+        let norm = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+        if norm > 0.5 && a[0].abs() / norm > 30f64.to_radians().cos() {
+            along_x += 1;
+            if st[0] < 0.0 {
+                compressed += 1;
+                compression += st[0] / 1e6;
+            }
+        }
     }
+    println!(
+        "# cracked along x (axis 1 within 30 deg of x): {along_x}, in compression along x: \
+         {compressed}, their sxx summed: {compression:.1} MPa"
+    );
     if rows == 0 {
         eprintln!(
             "no concrete particle with the 22-number fixed-crack history within {} m of x = {x} \
