@@ -37,9 +37,11 @@ K2000 section (150 x 250 mm) unless given.
                                    (default 0) in RUN/history.csv, whole windows only, and the deflection at the end
   probe.py split RUN DX FRAME      the columns of beam particles nearest x = 0, 0.1, ..., 0.9 m in
                                    frame_FRAME.vtu: sagging moment of sigma_xx dA about the column's
-                                   mean height (kN m), the main bars' force, and the concrete's
-                                   compression and tension (kN) in the lower and upper half of the
-                                   initial depth (where the bars' force goes: docs/model.md 9.19)
+                                   mean height (kN m) and the main bars' force, as `rcsph-post
+                                   sections` has them, and what sections does not split: the
+                                   concrete's compression and tension (kN) in the lower and upper
+                                   half of the initial depth (where the bars' force goes:
+                                   docs/model.md 9.19)
 """
 import glob
 import sys
@@ -234,8 +236,7 @@ def split(run, dx, frame, depth=0.25):
     x0, z = m.points - d["displacement"], m.points[:, 2]
     tag = d["tag"].ravel()
     sxx = d["stress"].reshape(-1, 3, 3)[:, 0, 0]
-    print("frame_%04d.vtu t = %.4f ms" % (frame, float(m.field_data["TimeValue"][0]) * 1e3)
-          if "TimeValue" in m.field_data else "frame_%04d.vtu" % frame)
+    print("frame_%04d.vtu" % frame)
     for x in np.arange(0.0, 0.95, 0.1):
         xc = (np.round(x / dx - 0.5) + 0.5) * dx
         col = (np.abs(x0[:, 0] - xc) < 0.4 * dx) & (tag <= 2)

@@ -3,8 +3,9 @@
 //! Layout (from `rcsph_exchange::frame::rundir`): `RUN/history.csv`, `RUN/frames/frame_NNNNNN.bin`
 //! numbered in time order without gaps: from 0 for a run from the start, from the restart's
 //! next frame for a run restarted into a fresh directory (`rcsph-solve --restart CKPT -o NEW`
-//! carries the frame numbering on, so NEW's first frame may be frame 5). Everything is checked before it is used, and every problem is
-//! reported as [`PostError::Input`] naming the file and what is wrong with it.
+//! carries the frame numbering on, so NEW's first frame may be frame 5). Everything is checked
+//! before it is used, and every problem is reported as [`PostError::Input`] naming the file and
+//! what is wrong with it.
 
 use crate::error::{PostError, Result};
 use crate::history::History;

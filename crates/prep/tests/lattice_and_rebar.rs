@@ -380,25 +380,25 @@ fn beam_keeps_its_nominal_mass_with_composite_rebar_cells() {
 /// the links (at most 0.18) always; the bars' E A, fy A and steel mass do not change.
 #[test]
 fn mostly_steel_cells_are_steel_alone_from_the_steel_cell_fraction() {
-    let bars = |p: &rcsph_prep::Prepared| -> Vec<(f64, Option<String>, f64)> {
+    // The distinct (steel fraction, matrix) of the main-bar cells.
+    let bars = |p: &rcsph_prep::Prepared| -> Vec<(f64, Option<String>)> {
         let s = &p.set;
-        let mut seen: Vec<(f64, Option<String>, f64)> = Vec::new();
+        let mut seen: Vec<(f64, Option<String>)> = Vec::new();
         for k in (0..s.len()).filter(|&k| s.tag[k] == Tag::MainBar) {
             let inst = &s.materials[s.material[k] as usize];
-            let row = (inst.scale, inst.matrix.clone(), 0.0);
-            if !seen.iter().any(|r| r.0 == row.0 && r.1 == row.1) {
+            let row = (inst.scale, inst.matrix.clone());
+            if !seen.contains(&row) {
                 seen.push(row);
             }
         }
-        for r in &mut seen {
-            r.2 = p
-                .rebar
-                .iter()
-                .filter(|b| b.kind == RebarKind::MainBar)
-                .map(|b| b.ea)
-                .sum();
-        }
         seen
+    };
+    let bars_ea = |p: &rcsph_prep::Prepared| -> f64 {
+        p.rebar
+            .iter()
+            .filter(|b| b.kind == RebarKind::MainBar)
+            .map(|b| b.ea)
+            .sum()
     };
     let links_composite = |p: &rcsph_prep::Prepared| {
         let s = &p.set;
@@ -424,7 +424,7 @@ fn mostly_steel_cells_are_steel_alone_from_the_steel_cell_fraction() {
         b[0].0 == d[0].0 && b[0].1.as_deref() == Some("concrete"),
         "{b:?}"
     );
-    assert_eq!(d[0].2, b[0].2, "E A of the bars");
+    assert_eq!(bars_ea(&default), bars_ea(&before), "E A of the bars");
     assert_eq!(c.len(), 1, "{c:?}");
     assert!(
         c[0].0 < 0.5 && c[0].1.as_deref() == Some("concrete"),
