@@ -73,13 +73,42 @@ fn quick_workflow_runs_end_to_end_and_balances() {
     // (stress work -426 J by 40 ms).
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(run.join("summary.json")).unwrap()).unwrap();
-    let warnings = summary["warnings"].as_array().expect("warnings list");
+    let warnings: Vec<&str> = summary["warnings"]
+        .as_array()
+        .expect("warnings list")
+        .iter()
+        .map(|w| w.as_str().unwrap())
+        .collect();
+    let num = |k: &str| {
+        summary[k]
+            .as_f64()
+            .unwrap_or_else(|| panic!("{k} in {summary}"))
+    };
+    let (work, diss) = (num("stress_work_j"), num("material_dissipation_j"));
+    assert!(diss > 0.0 && work > 0.0, "{summary}");
+    // The artificial stress's work (docs/model.md 9.13): the summary's is the history's last,
+    // the ledger's internal energy is the stress work less the dissipation less it, and the
+    // run warns of it exactly when it is beyond 5 % of the input (the 25 mm beam: 6-7 %).
+    let last = |k: &str| *column(&run, k).last().unwrap();
+    // The last history row is the last step (history_every divides the end time).
+    assert_eq!(last("step"), num("steps"));
+    let a = num("artificial_stress_work_j");
+    assert_eq!(a, last("artificial_stress_j"));
+    let residual = work - diss - last("internal_j") - a;
     assert!(
-        summary["material_dissipation_j"].as_f64().unwrap() > 0.0
-            && summary["stress_work_j"].as_f64().unwrap() > 0.0
-            && warnings.is_empty(),
-        "{summary}"
+        residual.abs() <= 1e-9 * work,
+        "W - D - internal - A = {residual} J"
     );
+    let beyond = a.abs() > 0.05 * last("input_j");
+    println!(
+        "artificial stress work {a:.1} J of {:.1} J input; warnings {warnings:?}",
+        last("input_j")
+    );
+    let (artificial, other): (Vec<&str>, Vec<&str>) = warnings
+        .iter()
+        .partition(|w| w.contains("artificial stress"));
+    assert!(other.is_empty(), "second-law warnings: {other:?}");
+    assert_eq!(artificial.len(), beyond as usize, "{warnings:?}");
     let scene =
         rcsph_exchange::Scene::from_file(&root().join("workflows/k2000-4.4.toml"), &[]).unwrap();
     let est = energy_balance(&scene);

@@ -8,7 +8,10 @@
 //! other bodies on the beam: the same force for an impactor made of particles);
 //! `support_force_n` the vertical reaction of the supports on the particles, upward positive;
 //! `midspan_disp_m` is positive downward (METHOD.md section 8). With symmetry planes, forces,
-//! energies and momenta are those of the modelled part.
+//! energies and momenta are those of the modelled part. `artificial_stress_j` is the work the
+//! artificial stress has done on the particles; `internal_j` books it as stored energy (less
+//! it), so `energy_error` cannot show it, and a large value means the numerical device, not the
+//! material, shaped the answer (the solver warns beyond 5 % of the input, `io::summary`).
 
 use std::fs::File;
 use std::io::{BufRead, BufReader, BufWriter, Write};
@@ -17,7 +20,7 @@ use std::path::Path;
 pub const HEADER: &str =
     "step,time_s,dt_s,midspan_disp_m,impactor_pos_m,impactor_vel_mps,impact_force_n,\
 support_force_n,kinetic_j,internal_j,dissipated_j,contact_j,energy_error,input_j,viscous_j,\
-material_dissipation_j,momentum_x,momentum_y,momentum_z,impactor_momentum_z,cracked,crushed,eroded";
+material_dissipation_j,momentum_x,momentum_y,momentum_z,impactor_momentum_z,cracked,crushed,eroded,artificial_stress_j";
 
 /// One row of the history.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -43,6 +46,8 @@ pub struct Row {
     pub cracked: usize,
     pub crushed: usize,
     pub eroded: usize,
+    /// Work the artificial stress has done on the particles since t = 0, J.
+    pub artificial_stress: f64,
 }
 
 pub struct History {
@@ -58,17 +63,28 @@ impl History {
     }
 
     /// Continues `path` after a restart from `step`: rows past `step` (written after the
-    /// checkpoint by the interrupted run) are dropped. A missing file starts afresh.
-    pub fn resume(path: &Path, step: u64) -> std::io::Result<History> {
+    /// checkpoint by the interrupted run) are dropped. A missing file starts afresh; so does one
+    /// with other columns (written by another version), which is first kept beside it as
+    /// `history.csv.before-step-N` rather than lost; the returned note says so.
+    pub fn resume(path: &Path, step: u64) -> std::io::Result<(History, Option<String>)> {
         if !path.exists() {
-            return Self::create(path);
+            return Ok((Self::create(path)?, None));
         }
         let mut keep = Vec::new();
         for (k, line) in BufReader::new(File::open(path)?).lines().enumerate() {
             let line = line?;
             if k == 0 {
                 if line != HEADER {
-                    return Self::create(path);
+                    let mut aside = path.as_os_str().to_owned();
+                    aside.push(format!(".before-step-{step}"));
+                    std::fs::rename(path, &aside)?;
+                    let note = format!(
+                        "{} has other columns than this version writes; kept it as {} and \
+                         started a new history at step {step}",
+                        path.display(),
+                        Path::new(&aside).display()
+                    );
+                    return Ok((Self::create(path)?, Some(note)));
                 }
                 continue;
             }
@@ -81,13 +97,13 @@ impl History {
         for l in keep {
             writeln!(h.out, "{l}")?;
         }
-        Ok(h)
+        Ok((h, None))
     }
 
     pub fn write(&mut self, r: &Row) -> std::io::Result<()> {
         writeln!(
             self.out,
-            "{},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{},{},{}",
+            "{},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{},{},{},{:e}",
             r.step,
             r.time,
             r.dt,
@@ -110,7 +126,8 @@ impl History {
             r.impactor_momentum_z,
             r.cracked,
             r.crushed,
-            r.eroded
+            r.eroded,
+            r.artificial_stress
         )
     }
 
@@ -137,4 +154,57 @@ pub fn read(path: &Path) -> std::io::Result<(Vec<String>, Vec<Vec<f64>>)> {
         })
         .collect();
     Ok((names, rows))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rows(path: &Path) -> Vec<String> {
+        std::fs::read_to_string(path)
+            .unwrap()
+            .lines()
+            .map(str::to_string)
+            .collect()
+    }
+
+    #[test]
+    fn resume_keeps_rows_to_the_step_and_sets_another_versions_file_aside() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("history.csv");
+        let mut h = History::create(&path).unwrap();
+        for step in [0, 10, 20] {
+            h.write(&Row {
+                step,
+                time: step as f64 * 1e-6,
+                artificial_stress: 0.5,
+                ..Default::default()
+            })
+            .unwrap();
+        }
+        h.flush().unwrap();
+        drop(h);
+        let (mut h, note) = History::resume(&path, 10).unwrap();
+        assert!(note.is_none());
+        h.flush().unwrap();
+        let kept = rows(&path);
+        assert_eq!(kept.len(), 3, "{kept:?}");
+        assert!(
+            kept[2].starts_with("10,") && kept[2].ends_with(",5e-1"),
+            "{kept:?}"
+        );
+
+        // A file of another version (one column fewer) is not thrown away.
+        let old = format!(
+            "{}\n0,0e0\n",
+            HEADER.trim_end_matches(",artificial_stress_j")
+        );
+        std::fs::write(&path, &old).unwrap();
+        let (mut h, note) = History::resume(&path, 10).unwrap();
+        h.flush().unwrap();
+        let aside = dir.path().join("history.csv.before-step-10");
+        assert!(note.unwrap().contains("history.csv.before-step-10"));
+        assert_eq!(std::fs::read_to_string(&aside).unwrap(), old);
+        assert_eq!(rows(&path), vec![HEADER.to_string()]);
+    }
 }

@@ -25,12 +25,17 @@ pub struct Summary {
     pub peak_impact_force_n: f64,
     pub peak_impact_force_time_s: f64,
     pub final_energy_error: f64,
-    /// Work done on the particles by their stresses over the run, J (`internal + material
-    /// dissipation` of the balance). The balance closes whatever the materials do, so this and
-    /// the next are where a material that makes energy shows: the second law wants both `>= 0`.
+    /// Work done on the particles by their stresses over the run, `sum V sigma : D dt`, J
+    /// (`internal + material dissipation + artificial-stress work` of the balance). The balance
+    /// closes whatever the materials do, so this and the next are where a material that makes
+    /// energy shows: the second law wants both `>= 0`.
     pub stress_work_j: f64,
     /// Plastic and damage dissipation returned by the materials, J.
     pub material_dissipation_j: f64,
+    /// Work done on the particles by the artificial stress's forces over the run, J (the last
+    /// `artificial_stress_j` of the history); 0 with the artificial stress off.
+    #[serde(default)]
+    pub artificial_stress_work_j: f64,
     /// What the run found suspicious but did not stop for (also printed on stderr).
     pub warnings: Vec<String>,
 }
@@ -57,6 +62,30 @@ pub fn second_law_warnings(stress_work: f64, dissipation: f64, input: f64) -> Ve
     w
 }
 
+/// The share of the input energy beyond which the artificial stress's work is worth a warning.
+/// It is a numerical device against the tensile instability (METHOD.md section 2): where its
+/// work is a few percent of the input it has shaped the deflection, not just held the lattice,
+/// and the energy balance cannot show it (it books the work as stored energy). 5 %: the 25 mm
+/// K2000 variants put 6-7 % in and peak within 2 % of one another; the 12.5 mm half model 21 %
+/// (docs/validation.md, "The model variants at coarse resolution").
+pub const ARTIFICIAL_STRESS_WORK_SHARE: f64 = 0.05;
+
+/// A warning when the artificial stress did more than `ARTIFICIAL_STRESS_WORK_SHARE` of the
+/// input energy in work, of either sign, on the particles.
+pub fn artificial_stress_warnings(work: f64, input: f64) -> Vec<String> {
+    if work.abs() <= ARTIFICIAL_STRESS_WORK_SHARE * input.abs() {
+        return Vec::new();
+    }
+    vec![format!(
+        "the artificial stress did {work:.4e} J of work on the particles, {:.1} % of the input \
+         energy ({input:.4e} J; warned beyond {:.0} %): the numerical device, not the material, \
+         shaped this answer; energy_error does not show it (history.csv's artificial_stress_j; \
+         docs/model.md 9.13)",
+        100.0 * work / input,
+        100.0 * ARTIFICIAL_STRESS_WORK_SHARE
+    )]
+}
+
 impl Summary {
     pub fn write(&self, path: &std::path::Path) -> std::io::Result<()> {
         let text = serde_json::to_string_pretty(self).expect("summary serializes");
@@ -67,6 +96,23 @@ impl Summary {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn warns_of_artificial_stress_work_beyond_five_percent_of_either_sign() {
+        assert!(artificial_stress_warnings(0.0, 1452.0).is_empty());
+        assert!(artificial_stress_warnings(72.6, 1452.0).is_empty());
+        assert!(artificial_stress_warnings(-72.6, 1452.0).is_empty());
+        let w = artificial_stress_warnings(329.0, 1568.0);
+        assert_eq!(w.len(), 1);
+        assert!(
+            w[0].contains("3.2900e2 J") && w[0].contains("21.0 %"),
+            "{w:?}"
+        );
+        assert_eq!(artificial_stress_warnings(-80.0, 1452.0).len(), 1);
+        // No input energy (a free vibration from a prescribed field has some; a scene with none
+        // has no work either): any work at all is beyond the share.
+        assert_eq!(artificial_stress_warnings(1e-9, 0.0).len(), 1);
+    }
 
     #[test]
     fn warns_only_beyond_the_slack() {

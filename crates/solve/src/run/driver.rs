@@ -40,12 +40,15 @@ impl Solver {
                 .map_err(|e| RunError::Output(format!("{}: cannot create: {e}", dir.display())))?;
         }
         let hist_path = run.join(rundir::HISTORY);
-        let mut history = if fresh {
-            History::create(&hist_path)
+        let (mut history, note) = if fresh {
+            History::create(&hist_path).map(|h| (h, None))
         } else {
             History::resume(&hist_path, self.clock.step)
         }
         .map_err(|e| RunError::Output(format!("{}: {e}", hist_path.display())))?;
+        if let Some(note) = note {
+            eprintln!("rcsph-solve: {note}");
+        }
         let mut last_ckpt: Option<PathBuf> = None;
         if fresh {
             history.write(&self.row()).map_err(out_err)?;
@@ -126,11 +129,19 @@ impl Solver {
             final_energy_error: self.energy.error(),
             stress_work_j: self.energy.stress_work,
             material_dissipation_j: self.energy.material_dissipation,
-            warnings: crate::io::summary::second_law_warnings(
-                self.energy.stress_work,
-                self.energy.material_dissipation,
-                self.energy.input(),
-            ),
+            artificial_stress_work_j: self.energy.artificial_stress_work,
+            warnings: [
+                summary::second_law_warnings(
+                    self.energy.stress_work,
+                    self.energy.material_dissipation,
+                    self.energy.input(),
+                ),
+                summary::artificial_stress_warnings(
+                    self.energy.artificial_stress_work,
+                    self.energy.input(),
+                ),
+            ]
+            .concat(),
         };
         for w in &s.warnings {
             eprintln!("rcsph-solve: warning: {w}");

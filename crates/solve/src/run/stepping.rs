@@ -160,6 +160,7 @@ impl Solver {
             cracked,
             crushed,
             eroded,
+            artificial_stress: e.artificial_stress_work,
         }
     }
 }
