@@ -35,13 +35,6 @@ K2000 section (150 x 250 mm) unless given.
                                    with a tension damage above 0.5, mean sigma_xx (MPa)
   probe.py reaction RUN MS [FROM]  means of support_force_n (kN) over windows of MS ms from FROM ms
                                    (default 0) in RUN/history.csv, whole windows only, and the deflection at the end
-  probe.py split RUN DX FRAME      the columns of beam particles nearest x = 0, 0.1, ..., 0.9 m in
-                                   frame_FRAME.vtu: sagging moment of sigma_xx dA about the column's
-                                   mean height (kN m) and the main bars' force, as `rcsph-post
-                                   sections` has them, and what sections does not split: the
-                                   concrete's compression and tension (kN) in the lower and upper
-                                   half of the initial depth (where the bars' force goes:
-                                   docs/model.md 9.19)
 """
 import glob
 import sys
@@ -230,28 +223,6 @@ def column(run, dx, depth=0.25, band=0.05):
         print(name, " | ".join(out))
 
 
-def split(run, dx, frame, depth=0.25):
-    m = meshio.read("%s/vtk/frame_%04d.vtu" % (run, frame))
-    d = m.point_data
-    x0, z = m.points - d["displacement"], m.points[:, 2]
-    tag = d["tag"].ravel()
-    sxx = d["stress"].reshape(-1, 3, 3)[:, 0, 0]
-    print("frame_%04d.vtu" % frame)
-    for x in np.arange(0.0, 0.95, 0.1):
-        xc = (np.round(x / dx - 0.5) + 0.5) * dx
-        col = (np.abs(x0[:, 0] - xc) < 0.4 * dx) & (tag <= 2)
-        f = sxx * dx * dx
-        zc = z[col].mean()
-        moment = -(f[col] * (z[col] - zc)).sum()
-        concrete = col & (tag == 0)
-        low = x0[:, 2] < 0.5 * depth
-        parts = [f[concrete & half & sign].sum() / 1e3
-                 for half in (low, ~low) for sign in (f < 0, f > 0)]
-        print("x = %.3f m: M %6.2f kN m, bars %6.1f kN, concrete lower half %6.1f / %5.1f kN, "
-              "upper half %6.1f / %5.1f kN (compression / tension)" % (
-                  xc, moment / 1e3, f[col & (tag == 1)].sum() / 1e3, *parts))
-
-
 def reaction(run, window_ms, from_ms=0.0):
     h = np.genfromtxt(run + "/history.csv", delimiter=",", names=True)
     t, f = h["time_s"] * 1e3, h["support_force_n"] / 1e3
@@ -284,8 +255,6 @@ if __name__ == "__main__":
         bars(args[0], float(args[1]))
     elif cmd == "column":
         column(args[0], float(args[1]))
-    elif cmd == "split":
-        split(args[0], float(args[1]), int(args[2]))
     elif cmd == "reaction":
         reaction(args[0], *map(float, args[1:3]))
     elif cmd == "pairs":

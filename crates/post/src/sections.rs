@@ -35,6 +35,11 @@ pub struct Section {
     /// The compressive (negative) and tensile parts of the rest of the column.
     pub concrete_compression: f64,
     pub concrete_tension: f64,
+    /// The same two of the lower half of the column (initial z below the middle of its initial
+    /// depth): compression there beside a bar in tension is concrete that the bar's pull does
+    /// not crack, the sign of a cell that does not let its bar go.
+    pub lower_compression: f64,
+    pub lower_tension: f64,
     /// Heights (current z, m) of the bars' force and of the concrete compression: the force's
     /// centroid, `None` where that force is zero.
     pub bar_z: Option<f64>,
@@ -114,11 +119,21 @@ fn section_at(frame: &Frame, col: f64, dx: f64) -> Section {
         bar_force: 0.0,
         concrete_compression: 0.0,
         concrete_tension: 0.0,
+        lower_compression: 0.0,
+        lower_tension: 0.0,
         bar_z: None,
         compression_z: None,
     };
+    let z0 = |p: usize| frame.position[p][2] - frame.displacement[p][2];
+    let (lo, hi) = members
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &p| {
+            (lo.min(z0(p)), hi.max(z0(p)))
+        });
+    let middle = 0.5 * (lo + hi);
     let (mut bar_fz, mut comp_fz) = (0.0, 0.0);
     for &p in &members {
+        let lower = z0(p) < middle;
         let f = frame.stress[p][0] * a;
         s.axial += f;
         s.moment -= f * (z(p) - z_c);
@@ -128,8 +143,14 @@ fn section_at(frame: &Frame, col: f64, dx: f64) -> Section {
         } else if f < 0.0 {
             s.concrete_compression += f;
             comp_fz += f * z(p);
+            if lower {
+                s.lower_compression += f;
+            }
         } else {
             s.concrete_tension += f;
+            if lower {
+                s.lower_tension += f;
+            }
         }
     }
     s.bar_z = (s.bar_force != 0.0).then(|| bar_fz / s.bar_force);
@@ -138,7 +159,8 @@ fn section_at(frame: &Frame, col: f64, dx: f64) -> Section {
 }
 
 pub const CSV_HEADER: &str = "time_s,x_m,particles,axial_n,moment_nm,bar_force_n,\
-concrete_compression_n,concrete_tension_n,bar_z_m,compression_z_m";
+concrete_compression_n,concrete_tension_n,bar_z_m,compression_z_m,lower_compression_n,\
+lower_tension_n";
 
 /// The CSV of `rows`, one line per section (an undefined height is an empty field).
 pub fn to_csv(rows: &[Section]) -> String {
@@ -147,7 +169,7 @@ pub fn to_csv(rows: &[Section]) -> String {
     for r in rows {
         let _ = writeln!(
             out,
-            "{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{}",
             r.time,
             r.x,
             r.particles,
@@ -157,7 +179,9 @@ pub fn to_csv(rows: &[Section]) -> String {
             r.concrete_compression,
             r.concrete_tension,
             opt(r.bar_z),
-            opt(r.compression_z)
+            opt(r.compression_z),
+            r.lower_compression,
+            r.lower_tension
         );
     }
     out
@@ -236,7 +260,8 @@ mod tests {
 
     #[test]
     fn a_linear_stress_gives_its_moment_and_the_bars_their_force() {
-        let (k, n0, fb, w) = (2e9, -1e5, 300e6, 0.05);
+        // n0 puts the neutral axis below the middle: the lower half has both signs.
+        let (k, n0, fb, w) = (2e9, -3e7, 300e6, 0.05);
         let (f, z_mid) = beam(k, n0, fb, w);
         assert!((lattice_spacing(&f).unwrap() - 0.01).abs() < 1e-15);
         let s = sections(&f, &[0.0, 0.016, 0.04]).unwrap();
@@ -249,7 +274,7 @@ mod tests {
         let zs: Vec<f64> = (0..10).map(|k| (k as f64 + 0.5) * 0.01).collect();
         let mut want_m = 0.0;
         let mut want_n = fb * a;
-        let (mut comp, mut tens) = (0.0, 0.0);
+        let (mut comp, mut tens, mut lower) = (0.0, 0.0, [0.0; 2]);
         for (kz, &z) in zs.iter().enumerate() {
             for j in 0..3 {
                 let sxx = if j == 1 && kz == 1 {
@@ -266,9 +291,14 @@ mod tests {
                     } else {
                         tens += sxx * a;
                     }
+                    // The lower half: the five rows below z_mid.
+                    if kz < 5 {
+                        lower[(sxx >= 0.0) as usize] += sxx * a;
+                    }
                 }
             }
         }
+        assert!(lower[0] < 0.0 && lower[1] > 0.0, "{lower:?}");
         for r in &s {
             assert_eq!(r.particles, 30);
             assert!((r.axial - want_n).abs() < 1e-9 * want_n.abs(), "{r:?}");
@@ -276,6 +306,14 @@ mod tests {
             assert!((r.bar_force - fb * a).abs() < 1e-6, "{r:?}");
             assert!((r.concrete_compression - comp).abs() < 1e-6 * comp.abs());
             assert!((r.concrete_tension - tens).abs() < 1e-6 * tens.abs());
+            assert!(
+                (r.lower_compression - lower[0]).abs() < 1e-6 * comp.abs(),
+                "{r:?}"
+            );
+            assert!(
+                (r.lower_tension - lower[1]).abs() < 1e-6 * tens.abs(),
+                "{r:?}"
+            );
             assert!((r.bar_z.unwrap() - (0.015 - w)).abs() < 1e-12);
         }
         // Bending alone (k > 0: the top in compression, the soffit in tension) is a sagging

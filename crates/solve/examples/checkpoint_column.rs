@@ -1,6 +1,7 @@
 //! The concrete of one particle column of a checkpoint, with the material history a frame does
-//! not carry: cone plastic strain, crack damage, crack openings and crack axes of the fixed crack
-//! (docs/model.md 2.5, 22 history numbers: every switch on, `tension_damage = "fixed_crack"`).
+//! not carry: cone plastic strain, crack damage, crack openings and crack axes of the fixed crack,
+//! found by the names the material gives its history slots (`Material::history_names`), so any
+//! switches or tension-damage reading do; a slot the material does not have is an empty field.
 //!
 //! Why: a frame shows a particle's stress and total strain; whether a tensile strain went into
 //! a crack opening (which closes at zero stress) or into the cone's plastic strain (which comes
@@ -14,14 +15,25 @@
 //! are in compression along x, and the sum of that compression (MPa).
 
 use rcsph_solve::io::checkpoint;
+use rcsph_solve::materials;
 use std::process::ExitCode;
 
-/// Slots of the 22-number concrete history (docs/model.md 2.5).
-const KAPPA: usize = 6;
-const DAMAGE: usize = 9;
-const OPENING: usize = 12;
-const AXES: usize = 15;
-const LEN: usize = 22;
+/// The history slots printed, by name, after the stress and strain.
+const SLOTS: [&str; 13] = [
+    "kappa",
+    "damage_tension_1",
+    "damage_tension_2",
+    "damage_tension_3",
+    "opening_1",
+    "opening_2",
+    "opening_3",
+    "crack_axis1_x",
+    "crack_axis1_y",
+    "crack_axis1_z",
+    "crack_axis2_x",
+    "crack_axis2_y",
+    "crack_axis2_z",
+];
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -49,6 +61,18 @@ fn main() -> ExitCode {
         }
     };
     let s = &ckpt.state;
+    // Where each material keeps the printed slots; only the plain concrete (its own `kappa`,
+    // not a composite cell's `matrix.kappa`) is printed.
+    let slots: Vec<Option<[Option<usize>; 13]>> = ckpt
+        .materials
+        .iter()
+        .map(|m| {
+            let names =
+                materials::build_in(m, &ckpt.scene.materials, &ckpt.scene.model).history_names();
+            let at = |n: &str| names.iter().position(|k| k == n);
+            at("kappa").map(|_| SLOTS.map(at))
+        })
+        .collect();
     let mut xs: Vec<f64> = s.pos0.iter().map(|p| p[0]).collect();
     xs.sort_by(f64::total_cmp);
     xs.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
@@ -69,31 +93,30 @@ fn main() -> ExitCode {
     for i in 0..s.pos.len() {
         let h = &s.history[s.hist_off[i]..s.hist_off[i + 1]];
         let p0 = s.pos0[i];
-        if h.len() != LEN || (p0[0] - x).abs() > 0.5 * dx || p0[2] > zmax {
+        let Some(at) = slots[s.mat[i] as usize] else {
+            continue;
+        };
+        if (p0[0] - x).abs() > 0.5 * dx || p0[2] > zmax {
             continue;
         }
+        let get = |k: usize| at[k].map(|j| h[j]);
         let st = &s.stress[i];
         let mut row = format!(
-            "{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{}",
             p0[0],
             p0[1],
             p0[2],
             st[0] / 1e6,
             st[2] / 1e6,
             st[5] / 1e6,
-            s.strain[i][0],
-            h[KAPPA]
+            s.strain[i][0]
         );
-        for v in h[DAMAGE..DAMAGE + 3]
-            .iter()
-            .chain(&h[OPENING..OPENING + 3])
-            .chain(&h[AXES..AXES + 6])
-        {
-            row += &format!(",{v}");
+        for k in 0..SLOTS.len() {
+            row += &get(k).map_or(",".to_string(), |v| format!(",{v}"));
         }
         println!("{row},{}", s.flags[i]);
         rows += 1;
-        let a = &h[AXES..AXES + 3];
+        let a = [7, 8, 9].map(|k| get(k).unwrap_or(0.0));
         let norm = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
         if norm > 0.5 && a[0].abs() / norm > 30f64.to_radians().cos() {
             along_x += 1;
@@ -109,8 +132,8 @@ fn main() -> ExitCode {
     );
     if rows == 0 {
         eprintln!(
-            "no concrete particle with the 22-number fixed-crack history within {} m of x = {x} \
-             and below z = {zmax}",
+            "no concrete particle (a material with a `kappa` history slot) within {} m of \
+             x = {x} and below z = {zmax}",
             0.5 * dx
         );
         return ExitCode::from(1);

@@ -79,6 +79,17 @@ impl Material for AxialBar {
     fn history_len(&self) -> usize {
         5
     }
+    fn history_names(&self) -> Vec<String> {
+        [
+            "axial_stress",
+            "plastic_strain",
+            "axis_x",
+            "axis_y",
+            "axis_z",
+        ]
+        .map(String::from)
+        .to_vec()
+    }
     fn init_history(&self, h: &mut [f64]) {
         h[S] = 0.0;
         h[EPS_P] = 0.0;

@@ -24,7 +24,7 @@
 //! the incoming value. A solver that zeroes a particle's stress (erosion) must stop calling
 //! `update` for it.
 
-use super::{Material, PointReport, StrainStep};
+use super::{Material, PointReport, StrainStep, SYM6_NAMES};
 use rcsph_exchange::tensor::Sym6;
 
 /// Steel (or any bar material) bonded to a matrix.
@@ -87,6 +87,20 @@ impl Material for Composite {
     }
     fn history_len(&self) -> usize {
         self.len
+    }
+    /// Each part's names behind `steel.` and `matrix.`, its stored Cauchy stress first.
+    fn history_names(&self) -> Vec<String> {
+        let mut names = Vec::with_capacity(self.len);
+        for (k, part) in ["steel", "matrix"].iter().enumerate() {
+            names.extend(SYM6_NAMES.iter().map(|c| format!("{part}.stress_{c}")));
+            names.extend(
+                self.parts[k]
+                    .history_names()
+                    .into_iter()
+                    .map(|n| format!("{part}.{n}")),
+            );
+        }
+        names
     }
     fn init_history(&self, h: &mut [f64]) {
         for k in 0..2 {

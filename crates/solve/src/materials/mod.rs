@@ -20,6 +20,9 @@ use nalgebra::Matrix3;
 use rcsph_exchange::tensor::Sym6;
 use rcsph_exchange::{scene::Model, MaterialInstance};
 
+/// Names of the six components of a [`Sym6`], in its order.
+pub const SYM6_NAMES: [&str; 6] = ["xx", "yy", "zz", "xy", "yz", "zx"];
+
 /// The deformation of one material point over one step.
 #[derive(Debug, Clone, Copy)]
 pub struct StrainStep {
@@ -52,6 +55,12 @@ pub trait Material: Send + Sync + std::fmt::Debug {
     /// Number of history values per particle.
     fn history_len(&self) -> usize {
         0
+    }
+    /// A name for each history slot, `history_len()` of them, unique, in slot order: what a
+    /// tool that reads a checkpoint's history (`examples/checkpoint_column.rs`) looks up
+    /// instead of hard-coding slots that depend on the switches.
+    fn history_names(&self) -> Vec<String> {
+        (0..self.history_len()).map(|k| format!("h{k}")).collect()
     }
     /// Initial history of a virgin particle.
     fn init_history(&self, _history: &mut [f64]) {}
@@ -368,6 +377,34 @@ mod tests {
             cap_initial: 1.25,
             aggregate_size: 0.02,
         }
+    }
+
+    /// A composite cell names its parts' slots behind `steel.` and `matrix.`, each block after
+    /// its stored stress, one name a slot; the axial bar and von Mises steel name theirs.
+    #[test]
+    fn composite_history_names_cover_both_parts() {
+        let model = Model::default();
+        let steel = rcsph_exchange::scene::VonMisesSpec {
+            density: 7850.0,
+            youngs_modulus: 200e9,
+            poisson_ratio: 0.3,
+            yield_stress: 366e6,
+            hardening_modulus: None,
+        };
+        let axial = axial_bar::AxialBar::new(&von_mises_params(&steel, 0.3), [1.0, 0.0, 0.0]);
+        let matrix = build_spec(&MaterialSpec::Dppc(concrete()), 0.7, &model);
+        let (n_bar, n_matrix) = (axial.history_len(), matrix.history_len());
+        let c = composite::Composite::new(Box::new(axial), matrix);
+        let names = c.history_names();
+        assert_eq!(names.len(), c.history_len());
+        assert_eq!(names.len(), 6 + n_bar + 6 + n_matrix);
+        assert_eq!(names[0], "steel.stress_xx");
+        assert_eq!(names[6], "steel.axial_stress");
+        assert_eq!(names[6 + n_bar], "matrix.stress_xx");
+        assert_eq!(names[6 + n_bar + 6], "matrix.sigma_bar_xx");
+        assert_eq!(names.last().unwrap(), "matrix.flags");
+        let vm = build_spec(&MaterialSpec::VonMises(steel), 1.0, &model);
+        assert_eq!(vm.history_names(), ["plastic_strain"]);
     }
 
     #[test]

@@ -69,6 +69,9 @@ impl Material for VonMises {
     fn history_len(&self) -> usize {
         1
     }
+    fn history_names(&self) -> Vec<String> {
+        vec!["plastic_strain".into()]
+    }
     fn init_history(&self, history: &mut [f64]) {
         history[EPS_P] = 0.0;
     }

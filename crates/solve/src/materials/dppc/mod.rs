@@ -495,6 +495,44 @@ impl Material for Dppc {
     fn history_len(&self) -> usize {
         self.layout.len
     }
+    /// The slots of the module doc's table: `sigma_bar_xx` .. `sigma_bar_zx`, `kappa`,
+    /// `eps_v_p`, `damage_compression`, `damage_tension_1..3`, `opening_1..3`,
+    /// `crack_axis1_x` .. `crack_axis2_z`, `flags`, those present.
+    fn history_names(&self) -> Vec<String> {
+        let l = &self.layout;
+        let mut names = vec![String::new(); l.len];
+        for (k, c) in super::SYM6_NAMES.iter().enumerate() {
+            names[SIGMA_BAR + k] = format!("sigma_bar_{c}");
+        }
+        names[KAPPA] = "kappa".into();
+        let mut put = |slot: Option<usize>, list: &[&str]| {
+            if let Some(a) = slot {
+                for (k, n) in list.iter().enumerate() {
+                    names[a + k] = n.to_string();
+                }
+            }
+        };
+        put(l.eps_v_p, &["eps_v_p"]);
+        put(l.damage_c, &["damage_compression"]);
+        put(
+            l.damage_t,
+            &["damage_tension_1", "damage_tension_2", "damage_tension_3"],
+        );
+        put(l.opening, &["opening_1", "opening_2", "opening_3"]);
+        put(
+            l.crack_axes,
+            &[
+                "crack_axis1_x",
+                "crack_axis1_y",
+                "crack_axis1_z",
+                "crack_axis2_x",
+                "crack_axis2_y",
+                "crack_axis2_z",
+            ],
+        );
+        put(l.flags, &["flags"]);
+        names
+    }
     fn init_history(&self, h: &mut [f64]) {
         h[..self.layout.len].fill(0.0);
     }

@@ -868,3 +868,50 @@ fn a_fixed_crack_turns_with_the_material() {
         &h[k..k + 3]
     );
 }
+
+/// The history names match the layout for every combination of switches: one name a slot,
+/// none empty or repeated, and `kappa` and `flags` where the model reads them. With every
+/// switch on and the fixed crack, the 22 slots of the module doc's table in its order.
+#[test]
+fn history_names_follow_the_layout_for_every_switch() {
+    let readings = [
+        None,
+        Some(Reading::Scalar),
+        Some(Reading::Orthotropic),
+        Some(Reading::Unilateral),
+        Some(Reading::Crack),
+        Some(Reading::FixedCrack),
+    ];
+    for cap in [false, true] {
+        for compression_damage in [false, true] {
+            for tension in readings {
+                for track_opening in [false, true] {
+                    let sw = Switches {
+                        cap,
+                        compression_damage,
+                        tension,
+                        track_opening,
+                    };
+                    let m = Dppc::new(&k2000(), &sw);
+                    let names = m.history_names();
+                    assert_eq!(names.len(), m.history_len(), "{sw:?}");
+                    let mut sorted = names.clone();
+                    sorted.sort();
+                    sorted.dedup();
+                    assert_eq!(sorted.len(), names.len(), "{sw:?}: {names:?}");
+                    assert!(names.iter().all(|n| !n.is_empty()), "{sw:?}: {names:?}");
+                    assert_eq!(names[KAPPA], "kappa");
+                    if let Some(f) = m.layout.flags {
+                        assert_eq!(names[f], "flags", "{sw:?}");
+                    }
+                }
+            }
+        }
+    }
+    let names = Dppc::new(&k2000(), &with_reading(Reading::FixedCrack)).history_names();
+    let want = "sigma_bar_xx sigma_bar_yy sigma_bar_zz sigma_bar_xy sigma_bar_yz sigma_bar_zx \
+                kappa eps_v_p damage_compression damage_tension_1 damage_tension_2 \
+                damage_tension_3 opening_1 opening_2 opening_3 crack_axis1_x crack_axis1_y \
+                crack_axis1_z crack_axis2_x crack_axis2_y crack_axis2_z flags";
+    assert_eq!(names.join(" "), want);
+}
