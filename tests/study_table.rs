@@ -4,7 +4,8 @@
 //! the limit goes into the table and `pareto.csv`. A study split over two output folders, the
 //! older one's rows carried in its `rows.txt`, gives the table of one folder holding every run.
 //! Uneven refinement ratios (25 / 16.7 / 10 mm) give their order and limit too, and an earlier
-//! row without a wall time ("-") is printed as such and kept out of `pareto.csv`.
+//! row without a wall time ("-") is printed as such and kept out of `pareto.csv`. Asked to,
+//! the script takes the finest run as the reference where there is no limit.
 
 use std::fs;
 use std::path::Path;
@@ -41,13 +42,18 @@ fn table_and_pareto(peaks: [f64; 3]) -> (String, Option<String>) {
 
 /// `table.sh OUT [EARLIER_ROWS...]`'s Markdown.
 fn run_table(out: &Path, earlier: &[&Path]) -> String {
+    run_table_with(out, earlier, "")
+}
+
+/// The same with `REFERENCE` set (empty: unset).
+fn run_table_with(out: &Path, earlier: &[&Path], reference: &str) -> String {
     let script = rcsph_e2e::root().join("workflows/study/table.sh");
-    let res = Command::new("bash")
-        .arg(script)
-        .arg(out)
-        .args(earlier)
-        .output()
-        .unwrap();
+    let mut cmd = Command::new("bash");
+    cmd.arg(script).arg(out).args(earlier);
+    if !reference.is_empty() {
+        cmd.env("REFERENCE", reference);
+    }
+    let res = cmd.output().unwrap();
     assert!(
         res.status.success(),
         "{}",
@@ -93,6 +99,32 @@ fn second_order_sequence_gives_order_two() {
         t.contains("observed order p = 2.00, extrapolated peak 100.00 mm"),
         "{t}"
     );
+}
+
+/// `REFERENCE=finest`: without a limit, the differences from the finest run's peak go into
+/// the table and `pareto.csv`, and the table says they are not errors against a converged answer
+/// (the K2000 study since its fourth point, docs/tradeoffs.md).
+#[test]
+fn without_a_limit_the_finest_run_can_be_the_reference() {
+    let dir = tempfile::tempdir().unwrap();
+    for (dx, p) in [("0.01", 0.150), ("0.02", 0.120), ("0.04", 0.100)] {
+        case(dir.path(), dx, p);
+    }
+    let t = run_table_with(dir.path(), &[], "finest");
+    assert!(t.contains("(they diverge)"), "{t}");
+    assert!(
+        t.contains("differences from the finest resolution run (dx = 0.01 m, peak 150.00 mm)"),
+        "{t}"
+    );
+    assert!(t.contains("| 1.0e-04 | -33.3 % |"), "{t}");
+    assert_eq!(
+        fs::read_to_string(dir.path().join("pareto.csv")).unwrap(),
+        "case,wall_s,peak_m,error\ndx0.01_eta1.3_cfl0.3,3.0,0.15,0\n\
+         dx0.02_eta1.3_cfl0.3,3.0,0.12,-0.2\ndx0.04_eta1.3_cfl0.3,3.0,0.1,-0.333333\n"
+    );
+    // Unset, the same runs give no pareto.csv.
+    run_table(dir.path(), &[]);
+    assert!(!dir.path().join("pareto.csv").exists());
 }
 
 #[test]

@@ -14,6 +14,8 @@
 #   make -C workflows/study table EARLIER=F       ... and the rows in F of runs out/ no longer has
 #   make -C workflows/study figures               history overlays, out/*.png, copied to docs/figures/study_*
 #   make -C workflows/study pareto                wall time against peak error, out/pareto.png (after table)
+#   make -C workflows/study pareto REFERENCE=finest   ... against the finest run where the three
+#                                                 finest give no Richardson limit (table.sh)
 #   make -C workflows/study resolution DXS="0.025 0.0125 0.01" -j2
 #
 # dx must divide the section (150 x 250 mm) and the length (2.4 m): 25, 16.67, 12.5, 10 mm do;
@@ -186,9 +188,11 @@ figures: | tools
 	fig tensionoff $(wildcard $(OUT)/*_tensionoff/run)
 
 # Wall time against the error of the peak for every finished run (the reference is table.sh's
-# Richardson limit of the three finest resolution runs), with its Pareto front.
+# Richardson limit of the three finest resolution runs, or with REFERENCE=finest, where there
+# is none, the finest run's peak), with its Pareto front. REFERENCE reaches table.sh through
+# the environment (make exports variables set on its command line).
 pareto: table | tools
-	@[ -f $(OUT)/pareto.csv ] || { echo "pareto: no Richardson reference (see $(OUT)/table.md)"; exit 1; }
+	@[ -f $(OUT)/pareto.csv ] || { echo "pareto: no Richardson reference (see $(OUT)/table.md; REFERENCE=finest takes the finest run)"; exit 1; }
 	$(BIN)/rcsph-post pareto $(OUT)/pareto.csv -o $(OUT)/pareto.png
 	mkdir -p $(FIGDIR)
 	cp $(OUT)/pareto.png $(FIGDIR)/study_pareto.png; cp $(OUT)/pareto.csv $(FIGDIR)/study_pareto.csv

@@ -10,6 +10,9 @@
 # OUT/pareto.csv (case,wall_s,peak_m,error) of those rows feeds `rcsph-post pareto`.
 #
 #   table.sh [OUT [EARLIER_ROWS...]]
+#   REFERENCE=finest table.sh ...   where the three finest give no Richardson limit, the errors
+#                                   (and pareto.csv) are the differences from the finest
+#                                   resolution run's peak instead, said so under the table
 #
 # Every run's row (name particles steps wall_s particle_steps_per_s peak_m peak_time_s
 # residual_m max_energy_error eroded) is also written to OUT/rows.txt, so that a study spread
@@ -66,6 +69,12 @@ rich=$(grep '_eta1.3_cfl0.3 ' "$rows" | sed 's/^dx\([0-9.]*\)_/\1 /' | sort -g |
     }')
 read -r status p finf h1 h2 h3 f1 f2 f3 w1 w2 w3 <<< "$rich"
 [ "$status" = ok ] || finf=none
+# The finest resolution run as the reference, when asked for and there is no limit: "DX PEAK".
+finest=""
+if [ "$status" != ok ] && [ "${REFERENCE:-}" = finest ]; then
+    finest=$(grep '_eta1.3_cfl0.3 ' "$rows" | sed 's/^dx\([0-9.]*\)_/\1 /' | sort -g | head -1 | awk '{ print $1, $7 }')
+    [ -n "$finest" ] && finf=${finest#* }
+fi
 echo "| case | particles | steps | wall (s) | particle-steps/s | peak (mm) | time to peak (ms) | residual at end (mm) | eroded at end | energy error | peak error vs reference |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|"
 same='^dx[0-9.]+_eta[0-9.]+_cfl[0-9.]+(_quarter|_corrected)?$'
@@ -89,5 +98,13 @@ if [ "$status" = ok ]; then
     } > "$out/pareto.csv"
 else
     printf '\n%s\n' "${rich#no }"
-    rm -f "$out/pareto.csv"
+    if [ -n "$finest" ]; then
+        printf '\nThe errors above are differences from the finest resolution run (dx = %s m, peak %.2f mm), not errors against a converged answer.\n' \
+            "${finest% *}" "$(awk -v f="$finf" 'BEGIN { print 1e3 * f }')"
+        { echo "case,wall_s,peak_m,error"
+          sort -k1,1 "$rows" | awk -v finf="$finf" -v same="$same" '$1 ~ same && $4 != "-" { printf "%s,%s,%s,%.6g\n", $1, $4, $6, ($6 - finf) / finf }'
+        } > "$out/pareto.csv"
+    else
+        rm -f "$out/pareto.csv"
+    fi
 fi
