@@ -10,8 +10,9 @@
 //! `midspan_disp_m` is positive downward (METHOD.md section 8). With symmetry planes, forces,
 //! energies and momenta are those of the modelled part. `artificial_stress_j` is the work the
 //! artificial stress has done on the particles; `internal_j` books it as stored energy (less
-//! it), so `energy_error` cannot show it, and a large value means the numerical device, not the
-//! material, shaped the answer (the solver warns beyond 5 % of the input, `io::summary`).
+//! it), so `energy_error` cannot show it; a large value is energy that a numerical term, not the
+//! load or the materials, put in or took out (the solver warns beyond 5 % of the input,
+//! `io::summary`).
 
 use std::fs::File;
 use std::io::{BufRead, BufReader, BufWriter, Write};

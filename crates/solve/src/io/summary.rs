@@ -63,11 +63,11 @@ pub fn second_law_warnings(stress_work: f64, dissipation: f64, input: f64) -> Ve
 }
 
 /// The share of the input energy beyond which the artificial stress's work is worth a warning.
-/// It is a numerical device against the tensile instability (METHOD.md section 2): where its
-/// work is a few percent of the input it has shaped the deflection, not just held the lattice,
-/// and the energy balance cannot show it (it books the work as stored energy). 5 %: the 25 mm
-/// K2000 variants put 6-7 % in and peak within 2 % of one another; the 12.5 mm half model 21 %
-/// (docs/validation.md, "The model variants at coarse resolution").
+/// It is a numerical device against the tensile instability (METHOD.md section 2): work of a
+/// few percent of the input is energy of the size that moves a peak by a few percent, and the
+/// energy balance cannot show it (it books the work as stored energy). 5 %: the 25 mm K2000
+/// variants put 6-7 % in, the 12.5 mm half model 21 % (docs/validation.md, "The model variants
+/// at coarse resolution"); how much of it moves the peak has not been separated.
 pub const ARTIFICIAL_STRESS_WORK_SHARE: f64 = 0.05;
 
 /// A warning when the artificial stress did more than `ARTIFICIAL_STRESS_WORK_SHARE` of the
@@ -78,9 +78,9 @@ pub fn artificial_stress_warnings(work: f64, input: f64) -> Vec<String> {
     }
     vec![format!(
         "the artificial stress did {work:.4e} J of work on the particles, {:.1} % of the input \
-         energy ({input:.4e} J; warned beyond {:.0} %): the numerical device, not the material, \
-         shaped this answer; energy_error does not show it (history.csv's artificial_stress_j; \
-         docs/model.md 9.13)",
+         energy ({input:.4e} J; warned beyond {:.0} %): that energy came from (or went to) a \
+         numerical term, not the load or the materials, and energy_error does not show it \
+         (history.csv's artificial_stress_j; docs/model.md 9.13)",
         100.0 * work / input,
         100.0 * ARTIFICIAL_STRESS_WORK_SHARE
     )]
