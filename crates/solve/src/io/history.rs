@@ -53,29 +53,52 @@ pub struct Row {
 
 pub struct History {
     out: BufWriter<File>,
+    /// How many of `HEADER`'s columns each row gets: all of them, or those of an older
+    /// version's file that a restart continues (columns are only ever appended).
+    columns: usize,
 }
 
 impl History {
     /// A fresh history file with its header.
     pub fn create(path: &Path) -> std::io::Result<History> {
+        Self::create_with(path, HEADER)
+    }
+
+    fn create_with(path: &Path, header: &str) -> std::io::Result<History> {
         let mut out = BufWriter::new(File::create(path)?);
-        writeln!(out, "{HEADER}")?;
-        Ok(History { out })
+        writeln!(out, "{header}")?;
+        Ok(History {
+            out,
+            columns: header.split(',').count(),
+        })
     }
 
     /// Continues `path` after a restart from `step`: rows past `step` (written after the
-    /// checkpoint by the interrupted run) are dropped. A missing file starts afresh; so does one
-    /// with other columns (written by another version), which is first kept beside it as
-    /// `history.csv.before-step-N` rather than lost; the returned note says so.
+    /// checkpoint by the interrupted run) are dropped. A file of an older version, whose header
+    /// is the start of this one's, goes on with its own columns (the returned note says which
+    /// are left out; `summary.json` has the totals). A missing file starts afresh; so does one
+    /// with other columns, which is first kept beside it as `history.csv.before-step-N` rather
+    /// than lost, and the note says so.
     pub fn resume(path: &Path, step: u64) -> std::io::Result<(History, Option<String>)> {
         if !path.exists() {
             return Ok((Self::create(path)?, None));
         }
         let mut keep = Vec::new();
+        let (mut header, mut note) = (HEADER.to_string(), None);
         for (k, line) in BufReader::new(File::open(path)?).lines().enumerate() {
             let line = line?;
             if k == 0 {
-                if line != HEADER {
+                let older = line.len() < HEADER.len()
+                    && HEADER.starts_with(line.as_str())
+                    && HEADER.as_bytes()[line.len()] == b',';
+                if older {
+                    header = line.clone();
+                    note = Some(format!(
+                        "{} was written by an older version; it goes on without the columns {}",
+                        path.display(),
+                        &HEADER[line.len() + 1..]
+                    ));
+                } else if line != HEADER {
                     let mut aside = path.as_os_str().to_owned();
                     aside.push(format!(".before-step-{step}"));
                     std::fs::rename(path, &aside)?;
@@ -94,16 +117,15 @@ impl History {
                 _ => break,
             }
         }
-        let mut h = Self::create(path)?;
+        let mut h = Self::create_with(path, &header)?;
         for l in keep {
             writeln!(h.out, "{l}")?;
         }
-        Ok((h, None))
+        Ok((h, note))
     }
 
     pub fn write(&mut self, r: &Row) -> std::io::Result<()> {
-        writeln!(
-            self.out,
+        let line = format!(
             "{},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{},{},{},{:e}",
             r.step,
             r.time,
@@ -129,7 +151,13 @@ impl History {
             r.crushed,
             r.eroded,
             r.artificial_stress
-        )
+        );
+        // The row cut to the file's columns.
+        let cut = line
+            .match_indices(',')
+            .nth(self.columns.saturating_sub(1))
+            .map_or(line.len(), |(i, _)| i);
+        writeln!(self.out, "{}", &line[..cut])
     }
 
     pub fn flush(&mut self) -> std::io::Result<()> {
@@ -170,7 +198,7 @@ mod tests {
     }
 
     #[test]
-    fn resume_keeps_rows_to_the_step_and_sets_another_versions_file_aside() {
+    fn resume_keeps_rows_to_the_step_and_an_older_versions_columns() {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("history.csv");
         let mut h = History::create(&path).unwrap();
@@ -195,17 +223,44 @@ mod tests {
             "{kept:?}"
         );
 
-        // A file of another version (one column fewer) is not thrown away.
-        let old = format!(
-            "{}\n0,0e0\n",
-            HEADER.trim_end_matches(",artificial_stress_j")
+        // An older version's file (one column fewer) goes on in its own columns.
+        let older = HEADER.trim_end_matches(",artificial_stress_j");
+        let cut = |l: &str| l.trim_end_matches(",5e-1").to_string();
+        let old: Vec<String> = [older.to_string(), cut(&kept[1]), cut(&kept[2])].to_vec();
+        std::fs::write(&path, old.join("\n") + "\n").unwrap();
+        let (mut h, note) = History::resume(&path, 10).unwrap();
+        assert!(
+            note.unwrap()
+                .ends_with("without the columns artificial_stress_j"),
+            "the note names what is left out"
         );
-        std::fs::write(&path, &old).unwrap();
+        h.write(&Row {
+            step: 11,
+            artificial_stress: 0.5,
+            ..Default::default()
+        })
+        .unwrap();
+        h.flush().unwrap();
+        let now = rows(&path);
+        assert_eq!(now[..3], old[..]);
+        assert_eq!(
+            now[3].split(',').count(),
+            older.split(',').count(),
+            "{now:?}"
+        );
+        assert!(
+            now[3].starts_with("11,") && now[3].ends_with(",0"),
+            "{now:?}"
+        );
+
+        // A file of other columns is not thrown away.
+        let other = "step,time_s,something_else\n0,0e0,1\n";
+        std::fs::write(&path, other).unwrap();
         let (mut h, note) = History::resume(&path, 10).unwrap();
         h.flush().unwrap();
         let aside = dir.path().join("history.csv.before-step-10");
         assert!(note.unwrap().contains("history.csv.before-step-10"));
-        assert_eq!(std::fs::read_to_string(&aside).unwrap(), old);
+        assert_eq!(std::fs::read_to_string(&aside).unwrap(), other);
         assert_eq!(rows(&path), vec![HEADER.to_string()]);
     }
 }
