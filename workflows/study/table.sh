@@ -93,18 +93,16 @@ if [ "$status" = ok ]; then
             wall = (r[3] == "-") ? "-" : sprintf("%.1f", r[3])
             printf "| %s | %.2f | %+.1f %% | %s |\n", r[1], 1e3*r[2], 100*(r[2]-finf)/finf, wall }'
     done
+else
+    printf '\n%s\n' "${rich#no }"
+    [ -z "$finest" ] || printf '\nThe errors above are differences from the finest resolution run (dx = %s m, peak %.2f mm), not errors against a converged answer.\n' \
+        "${finest% *}" "$(awk -v f="$finf" 'BEGIN { print 1e3 * f }')"
+fi
+# pareto.csv: every run of the same model against the reference, where there is one.
+if [ "$finf" != none ]; then
     { echo "case,wall_s,peak_m,error"
       sort -k1,1 "$rows" | awk -v finf="$finf" -v same="$same" '$1 ~ same && $4 != "-" { printf "%s,%s,%s,%.6g\n", $1, $4, $6, ($6 - finf) / finf }'
     } > "$out/pareto.csv"
 else
-    printf '\n%s\n' "${rich#no }"
-    if [ -n "$finest" ]; then
-        printf '\nThe errors above are differences from the finest resolution run (dx = %s m, peak %.2f mm), not errors against a converged answer.\n' \
-            "${finest% *}" "$(awk -v f="$finf" 'BEGIN { print 1e3 * f }')"
-        { echo "case,wall_s,peak_m,error"
-          sort -k1,1 "$rows" | awk -v finf="$finf" -v same="$same" '$1 ~ same && $4 != "-" { printf "%s,%s,%s,%.6g\n", $1, $4, $6, ($6 - finf) / finf }'
-        } > "$out/pareto.csv"
-    else
-        rm -f "$out/pareto.csv"
-    fi
+    rm -f "$out/pareto.csv"
 fi

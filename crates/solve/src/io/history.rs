@@ -56,6 +56,8 @@ pub struct History {
     /// How many of `HEADER`'s columns each row gets: all of them, or those of an older
     /// version's file that a restart continues (columns are only ever appended).
     columns: usize,
+    /// The row being written, kept so that writing a row allocates nothing.
+    line: String,
 }
 
 impl History {
@@ -70,6 +72,7 @@ impl History {
         Ok(History {
             out,
             columns: header.split(',').count(),
+            line: String::new(),
         })
     }
 
@@ -83,40 +86,38 @@ impl History {
         if !path.exists() {
             return Ok((Self::create(path)?, None));
         }
+        let mut lines = BufReader::new(File::open(path)?).lines();
+        let header = lines.next().transpose()?.unwrap_or_default();
+        let older = header.len() < HEADER.len()
+            && HEADER.starts_with(header.as_str())
+            && HEADER.as_bytes()[header.len()] == b',';
+        if header != HEADER && !older {
+            let mut aside = path.as_os_str().to_owned();
+            aside.push(format!(".before-step-{step}"));
+            std::fs::rename(path, &aside)?;
+            let note = format!(
+                "{} has other columns than this version writes; kept it as {} and started a new \
+                 history at step {step}",
+                path.display(),
+                Path::new(&aside).display()
+            );
+            return Ok((Self::create(path)?, Some(note)));
+        }
         let mut keep = Vec::new();
-        let (mut header, mut note) = (HEADER.to_string(), None);
-        for (k, line) in BufReader::new(File::open(path)?).lines().enumerate() {
+        for line in lines {
             let line = line?;
-            if k == 0 {
-                let older = line.len() < HEADER.len()
-                    && HEADER.starts_with(line.as_str())
-                    && HEADER.as_bytes()[line.len()] == b',';
-                if older {
-                    header = line.clone();
-                    note = Some(format!(
-                        "{} was written by an older version; it goes on without the columns {}",
-                        path.display(),
-                        &HEADER[line.len() + 1..]
-                    ));
-                } else if line != HEADER {
-                    let mut aside = path.as_os_str().to_owned();
-                    aside.push(format!(".before-step-{step}"));
-                    std::fs::rename(path, &aside)?;
-                    let note = format!(
-                        "{} has other columns than this version writes; kept it as {} and \
-                         started a new history at step {step}",
-                        path.display(),
-                        Path::new(&aside).display()
-                    );
-                    return Ok((Self::create(path)?, Some(note)));
-                }
-                continue;
-            }
             match line.split(',').next().and_then(|s| s.parse::<u64>().ok()) {
                 Some(s) if s <= step => keep.push(line),
                 _ => break,
             }
         }
+        let note = older.then(|| {
+            format!(
+                "{} was written by an older version; it goes on without the columns {}",
+                path.display(),
+                &HEADER[header.len() + 1..]
+            )
+        });
         let mut h = Self::create_with(path, &header)?;
         for l in keep {
             writeln!(h.out, "{l}")?;
@@ -125,7 +126,10 @@ impl History {
     }
 
     pub fn write(&mut self, r: &Row) -> std::io::Result<()> {
-        let line = format!(
+        use std::fmt::Write as _;
+        self.line.clear();
+        let _ = write!(
+            self.line,
             "{},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{},{},{},{:e}",
             r.step,
             r.time,
@@ -153,6 +157,7 @@ impl History {
             r.artificial_stress
         );
         // The row cut to the file's columns.
+        let line = &self.line;
         let cut = line
             .match_indices(',')
             .nth(self.columns.saturating_sub(1))
