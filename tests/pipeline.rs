@@ -87,8 +87,10 @@ fn quick_workflow_runs_end_to_end_and_balances() {
     let (work, diss) = (num("stress_work_j"), num("material_dissipation_j"));
     assert!(diss > 0.0 && work > 0.0, "{summary}");
     // The artificial stress's work (docs/model.md 9.13): the summary's is the history's last,
-    // the ledger's internal energy is the stress work less the dissipation less it, and the
-    // run warns of it exactly when it is beyond 5 % of the input (the 25 mm beam: 6-7 %).
+    // and the run warns of it exactly when it is beyond 5 % of the input (the 25 mm beam:
+    // 5.9 %). W - D - internal_j = A is the ledger's definition of internal_j, not physics: it
+    // pins the two files to each other and keeps variants_table.sh's formula for older runs
+    // (which have no A column) right.
     let last = |k: &str| *column(&run, k).last().unwrap();
     // The last history row is the last step (history_every divides the end time).
     assert_eq!(last("step"), num("steps"));

@@ -35,6 +35,10 @@ K2000 section (150 x 250 mm) unless given.
                                    with a tension damage above 0.5, mean sigma_xx (MPa)
   probe.py reaction RUN MS [FROM]  means of support_force_n (kN) over windows of MS ms from FROM ms
                                    (default 0) in RUN/history.csv, whole windows only, and the deflection at the end
+  probe.py timeline RUN T1,T2,...  a Markdown table of RUN/history.csv's first row at or after each
+                                   time (ms): deflection, impactor velocity, support reaction (mean
+                                   of the ms before, kN), cracked / crushed / eroded, largest energy
+                                   error so far; then the peak and the last row
 """
 import glob
 import sys
@@ -223,6 +227,35 @@ def column(run, dx, depth=0.25, band=0.05):
         print(name, " | ".join(out))
 
 
+def timeline(run, times):
+    lines = open(run + "/history.csv").read().splitlines()
+    # A run still writing may end in a partial row: keep whole rows only.
+    lines = [l for l in lines if l.count(",") == lines[0].count(",")]
+    h = np.genfromtxt(lines, delimiter=",", names=True)
+    t = h["time_s"] * 1e3
+    cols = {"t (ms)": [], "mid-span deflection (mm)": [], "impactor velocity (m/s)": [],
+            "support reaction, mean of the ms before (kN)": [], "cracked / crushed / eroded": [],
+            "largest energy error so far": []}
+    for T in times:
+        i = np.searchsorted(t, T - 1e-9)
+        if i >= len(t):
+            break
+        w = (t > T - 1) & (t <= T + 1e-9)
+        for k, v in zip(cols, ["%g" % T, "%.2f" % (1e3 * h["midspan_disp_m"][i]),
+                               "%.2f" % h["impactor_vel_mps"][i],
+                               "%.1f" % (h["support_force_n"][w].mean() / 1e3),
+                               "%d / %d / %d" % (h["cracked"][i], h["crushed"][i], h["eroded"][i]),
+                               "%.1e" % abs(h["energy_error"][:i + 1]).max()]):
+            cols[k].append(v)
+    for n, (k, v) in enumerate(cols.items()):
+        print("| " + k + " | " + " | ".join(v) + " |")
+        if n == 0:
+            print("|---" * (len(v) + 1) + "|")
+    d = h["midspan_disp_m"]
+    k = d.argmax()
+    print("peak %.3f mm at %.3f ms; last row %.3f ms %.3f mm" % (1e3 * d[k], t[k], t[-1], 1e3 * d[-1]))
+
+
 def reaction(run, window_ms, from_ms=0.0):
     h = np.genfromtxt(run + "/history.csv", delimiter=",", names=True)
     t, f = h["time_s"] * 1e3, h["support_force_n"] / 1e3
@@ -255,6 +288,8 @@ if __name__ == "__main__":
         bars(args[0], float(args[1]))
     elif cmd == "column":
         column(args[0], float(args[1]))
+    elif cmd == "timeline":
+        timeline(args[0], [float(x) for x in args[1].split(",")])
     elif cmd == "reaction":
         reaction(args[0], *map(float, args[1:3]))
     elif cmd == "pairs":
