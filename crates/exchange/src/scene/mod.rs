@@ -145,6 +145,19 @@ pub enum BodyInteraction {
     Contact,
 }
 
+/// Which particles carry the artificial stress's tensor `R`; a pair's term is `(R_a + R_b) f^n`,
+/// so a pair with one such particle still feels that particle's `R`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum ArtificialStressOn {
+    /// Every particle (Gray et al. 2001; METHOD.md 2).
+    #[default]
+    All,
+    /// The main bars and the links only: the particles whose tensile instability the
+    /// specimen scenes switch the artificial stress on for (docs/model.md 9.13, 9.20).
+    Bars,
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum ErosionStrain {
@@ -181,6 +194,8 @@ pub struct Model {
     pub artificial_stress: bool,
     pub artificial_stress_epsilon: f64,
     pub artificial_stress_n: f64,
+    /// Which particles carry the artificial stress's tensor `R` (docs/model.md 9.20).
+    pub artificial_stress_on: ArtificialStressOn,
     /// The steel part of a composite rebar cell (steel fraction below 1) carries stress along
     /// its bar only, as a bar does (1-D von Mises); off, it takes the cell's full strain tensor
     /// (iso-strain 3-D von Mises, the reading before; docs/model.md 9.14).
@@ -214,6 +229,7 @@ impl Default for Model {
             artificial_stress: false,
             artificial_stress_epsilon: 0.3,
             artificial_stress_n: 4.0,
+            artificial_stress_on: ArtificialStressOn::All,
             axial_bars: true,
             steel_cell_fraction: 0.5,
             body_interaction: BodyInteraction::Kernel,

@@ -191,16 +191,21 @@ impl Solver {
                     },
                 );
             if artificial {
+                let bars_only = model.artificial_stress_on == ArtificialStressOn::Bars;
                 rs_out
                     .par_iter_mut()
                     .enumerate()
                     .with_min_len(256)
                     .for_each(|(i, r)| {
-                        *r = crate::equations::artificial_stress::particle_term(
-                            &st.stress[i],
-                            st.rho[i],
-                            eps_as,
-                        );
+                        *r = if bars_only && !matches!(st.tag[i], Tag::MainBar | Tag::Stirrup) {
+                            [0.0; 6]
+                        } else {
+                            crate::equations::artificial_stress::particle_term(
+                                &st.stress[i],
+                                st.rho[i],
+                                eps_as,
+                            )
+                        };
                     });
             }
         }
