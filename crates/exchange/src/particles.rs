@@ -176,7 +176,8 @@ impl ParticleSet {
             }
             if let Some(a) = inst.bar_axis {
                 let norm = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
-                if !((norm - 1.0).abs() < 1e-9) {
+                // A NaN component fails too.
+                if norm.is_nan() || (norm - 1.0).abs() >= 1e-9 {
                     return Err(format!(
                         "material instance {i} (`{}`): bar axis {a:?} is not a unit vector",
                         inst.label()
