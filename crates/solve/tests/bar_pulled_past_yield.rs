@@ -2,7 +2,7 @@
 //! and without the artificial stress, at 1, 2 and 4 particles across (dx = 10, 5, 2.5 mm): how
 //! much of the bar's tension the artificial stress carries (its work A against the stress work W;
 //! the clamps then do less work), and whether the bar pairs up without it. A study for
-//! docs/model.md 9.20, ignored in CI (about a minute):
+//! docs/model.md 9.20, ignored in CI (about two minutes alone):
 //! `cargo test --release -p rcsph-solve --test bar_pulled_past_yield -- --ignored --nocapture`.
 //! It asserts the energy balance (within 1e-3 of the clamp work) and finite values.
 
