@@ -197,7 +197,7 @@ impl Solver {
                     .enumerate()
                     .with_min_len(256)
                     .for_each(|(i, r)| {
-                        *r = if bars_only && !matches!(st.tag[i], Tag::MainBar | Tag::Stirrup) {
+                        *r = if bars_only && !st.tag[i].is_rebar() {
                             [0.0; 6]
                         } else {
                             crate::equations::artificial_stress::particle_term(

@@ -42,7 +42,7 @@ use rcsph_exchange::frame::rundir;
 use rcsph_exchange::scene::StressForm;
 use rcsph_exchange::scene::{ArtificialStressOn, BodyInteraction};
 use rcsph_exchange::tensor::{ddot, Sym6};
-use rcsph_exchange::{MaterialInstance, ParticleSet, Scene, Tag};
+use rcsph_exchange::{MaterialInstance, ParticleSet, Scene};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
