@@ -276,57 +276,38 @@ fn killed_run_resumes_to_the_same_history() {
     );
 }
 
-/// Distances between neighbouring particles of each main bar (neighbours in the initial lattice
-/// along x), in units of dx, in the first frame of `run` at or after `time`: one list per bar,
-/// from mid-span out.
-fn bar_spacings(run: &Path, dx: f64, time: f64) -> Vec<Vec<f64>> {
-    let frames = std::fs::read_dir(run.join("frames")).unwrap().count();
-    let f = (0..frames)
-        .map(|k| {
-            rcsph_exchange::codec::read_file::<rcsph_exchange::Frame>(
-                rcsph_exchange::FileKind::Frame,
-                &rcsph_exchange::frame::rundir::frame_path(run, k),
-            )
-            .unwrap()
-        })
-        .find(|f| f.time >= time * (1.0 - 1e-9))
-        .expect("a frame at or after the time");
-    // (y, z) lattice row of a bar -> (initial x, current position) of its particles.
-    type Bars = std::collections::BTreeMap<(i64, i64), Vec<(f64, [f64; 3])>>;
-    let mut bars = Bars::default();
-    for i in 0..f.len() {
-        if f.tag[i] != rcsph_exchange::Tag::MainBar as u8 {
-            continue;
-        }
-        let x0 = [0, 1, 2].map(|k| f.position[i][k] - f.displacement[i][k]);
-        let key = ((x0[1] / dx).round() as i64, (x0[2] / dx).round() as i64);
-        bars.entry(key).or_default().push((x0[0], f.position[i]));
+/// `rcsph-post bars RUN --frames TIME` as a user runs it: the largest spacing of consecutive
+/// main-bar particles (a bar that comes apart) and the largest difference of two consecutive
+/// spacings of one bar (pairing: particles drawn together in pairs by the tensile instability
+/// read short, long, short, long), both in lattice spacings, over the bars at the frame nearest
+/// TIME.
+fn bar_reading(run: &Path, time: f64) -> (f64, f64) {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("bars.csv");
+    let (r, c, t) = (
+        run.to_str().unwrap(),
+        csv.to_str().unwrap(),
+        time.to_string(),
+    );
+    run_ok("rcsph-post", &["bars", r, "--frames", &t, "-o", c]);
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|&h| h == name).unwrap();
+    let (gap, pair) = (col("max_spacing_dx"), col("pairing_dx"));
+    let mut out = (0.0f64, 0.0f64);
+    for l in lines {
+        let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+        // The frame is written at the first step past its time: a step (microseconds) late.
+        assert!(
+            (v[col("time_s")] - time).abs() < 1e-5,
+            "frame at {} for {time}",
+            v[0]
+        );
+        out = (out.0.max(v[gap]), out.1.max(v[pair]));
     }
-    bars.into_values()
-        .map(|mut line| {
-            line.sort_by(|a, b| a.0.total_cmp(&b.0));
-            line.windows(2)
-                .map(|w| {
-                    let d2: f64 = (0..3).map(|k| (w[1].1[k] - w[0].1[k]).powi(2)).sum();
-                    d2.sqrt() / dx
-                })
-                .collect()
-        })
-        .collect()
-}
-
-/// Largest spacing of [`bar_spacings`]: a bar that comes apart.
-fn largest_bar_gap(spacings: &[Vec<f64>]) -> f64 {
-    spacings.iter().flatten().fold(0.0, |a: f64, &b| a.max(b))
-}
-
-/// Largest difference between consecutive spacings of one bar: particles drawn together in
-/// pairs (the tensile instability) read short, long, short, long.
-fn bar_pairing(spacings: &[Vec<f64>]) -> f64 {
-    spacings
-        .iter()
-        .flat_map(|line| line.windows(2).map(|w| (w[1] - w[0]).abs()))
-        .fold(0.0, f64::max)
+    assert!(out.0 > 0.0, "no main-bar lines in {text}");
+    out
 }
 
 /// `rcsph-prep workflows/k2000-4.4.toml --set S...` then `rcsph-solve --threads 2` into
@@ -378,22 +359,20 @@ fn k2000_run(dir: &Path, sets: &[&str]) -> std::path::PathBuf {
 /// at 25 mm, 0.6 / 1.5 dx at 16.7 mm; docs/validation.md).
 #[test]
 fn average_velocity_and_artificial_stress_keep_the_bars_whole() {
-    let dx = 0.025;
-    let spacings = |flags: &[&str]| {
+    let reading = |flags: &[&str]| {
         let dir = tempfile::tempdir().unwrap();
         let mut sets = vec!["numerics.dx=0.025", "numerics.end_time=0.02"];
         sets.extend_from_slice(flags);
-        bar_spacings(&k2000_run(dir.path(), &sets), dx, 0.02)
+        bar_reading(&k2000_run(dir.path(), &sets), 0.02)
     };
     // The scene as it is: the quick run (the same model at 25 mm) at 20 ms.
-    let scene = bar_spacings(&quick_out().join("quick/run"), dx, 0.02);
-    let no_artificial = spacings(&[
+    let scene = bar_reading(&quick_out().join("quick/run"), 0.02);
+    let no_artificial = reading(&[
         "model.artificial_stress=false",
         "model.tension_damage=crack",
     ]);
-    let gap = largest_bar_gap(&no_artificial);
-    let scene_gap = largest_bar_gap(&scene);
-    let pairing = [&scene, &no_artificial].map(|s| bar_pairing(s));
+    let (gap, scene_gap) = (no_artificial.0, scene.0);
+    let pairing = [scene.1, no_artificial.1];
     println!(
         "artificial stress off, largest main-bar gap at 20 ms: {gap:.3} dx with psi = 0.3 \
          ({scene_gap:.3} dx in the scene); pairing {:.3} dx with the artificial stress, {:.3} dx \

@@ -70,6 +70,19 @@ pub enum Command {
         #[arg(short = 'o', long = "output", required = true)]
         output: PathBuf,
     },
+    /// Spacings of consecutive main-bar particles, in lattice spacings, per bar line and
+    /// frame: a gap (a bar that comes apart) and pairing (the tensile instability); writes
+    /// FILE.csv.
+    Bars {
+        /// Run directory written by rcsph-solve.
+        run: PathBuf,
+        /// Frames: all, last, or a comma list of times in seconds (nearest frame).
+        #[arg(long, value_parser = FrameSelection::parse, default_value = "all")]
+        frames: FrameSelection,
+        /// Output CSV.
+        #[arg(short = 'o', long = "output", required = true)]
+        output: PathBuf,
+    },
 }
 
 /// Runs the command line `args` (including the program name); returns the exit status.
@@ -120,6 +133,29 @@ fn execute(cli: Cli) -> Result<(), PostError> {
             rcsph_exchange::codec::write_atomic(&output, to_csv(&rows).as_bytes())
                 .map_err(|e| PostError::output(&output, e))?;
             println!("wrote {} ({} sections)", output.display(), rows.len());
+        }
+        (
+            Some(Command::Bars {
+                run,
+                frames,
+                output,
+            }),
+            _,
+        ) => {
+            let run = crate::rundir::RunDir::open(&run)?;
+            let rows = crate::bars::run_bars(&run, &frames)?;
+            rcsph_exchange::codec::write_atomic(&output, crate::bars::to_csv(&rows).as_bytes())
+                .map_err(|e| PostError::output(&output, e))?;
+            let worst = rows.iter().fold((0.0, 0.0), |(g, p): (f64, f64), r| {
+                (g.max(r.max_spacing), p.max(r.pairing))
+            });
+            println!(
+                "wrote {} ({} bar lines; largest spacing {:.3} dx, largest pairing {:.3} dx)",
+                output.display(),
+                rows.len(),
+                worst.0,
+                worst.1
+            );
         }
         (None, Some(rundir)) => {
             let report = post_run(

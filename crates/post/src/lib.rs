@@ -7,9 +7,11 @@
 //! - [`plots`] draws the history plots, [`compare`] overlays several runs, [`pareto`] draws a
 //!   study's wall time against error with its Pareto front;
 //! - [`sections`] sums the stresses across cross-sections into axial force and moment;
+//! - [`bars`] measures the spacings of the main bars' particles (gaps, pairing);
 //! - [`pipeline`] runs it all for one run directory, [`cli`] is the command line;
 //! - [`font`] bundles the font the pictures use, [`error`] the two kinds of failure.
 
+pub mod bars;
 pub mod cli;
 pub mod compare;
 pub mod crackmap;
