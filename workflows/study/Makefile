@@ -3,6 +3,7 @@
 #   make -C workflows/study resolution            dx sweep at eta 1.3, cfl 0.3
 #   make -C workflows/study eta cfl               eta and cfl sweeps at dx = 25 mm
 #   make -C workflows/study noerosion             25 and 16.7 mm without erosion
+#   make -C workflows/study rate                  25 mm, erosion by the strain rate, three cfl values
 #   make -C workflows/study quarter               25 mm as a quarter model (the quick look)
 #   make -C workflows/study impactor              rigid flat impactor against a steel one of particles
 #   make -C workflows/study corrected             25 and 16.7 mm with the corrected kernel gradient
@@ -38,7 +39,7 @@ DXS     ?= 0.025 0.0166666666666667 0.0125
 ETAS    ?= 1.2 1.5
 CFLS    ?= 0.1 0.5
 
-.PHONY: resolution eta cfl noerosion quarter impactor corrected tensionoff elastic barcells barsteel composite table figures pareto tools
+.PHONY: resolution eta cfl noerosion rate quarter impactor corrected tensionoff elastic barcells barsteel composite table figures pareto tools
 .SECONDARY:
 .DELETE_ON_ERROR:
 
@@ -66,6 +67,15 @@ $(foreach c,$(CFLS),$(eval $(call case,$(call name,0.025,1.3,$(c)),numerics.dx=0
 NOERO_DXS ?= 0.025 0.0166666666666667
 NOERO_CASES := $(foreach d,$(NOERO_DXS),$(call name,$(d),1.3,0.3)_noerosion)
 $(foreach d,$(NOERO_DXS),$(eval $(call case,$(call name,$(d),1.3,0.3)_noerosion,numerics.dx=$(d) model.erosion=false)))
+
+# The erosion criterion read as a rate (model.erosion_strain = "rate", docs/model.md 21) at the
+# cfl values of the sweep: does the answer still depend on the step? RATE_TIME is its
+# erosion_time: 1 us (the default: the 10 mm model's step) and the 25 mm model's own step.
+RATE_CFLS ?= 0.1 0.3 0.5
+RATE_TIMES ?= 1e-6 2.36e-6
+RATE_CASES := $(foreach t,$(RATE_TIMES),$(foreach c,$(RATE_CFLS),$(call name,0.025,1.3,$(c))_rate$(t)))
+$(foreach t,$(RATE_TIMES),$(foreach c,$(RATE_CFLS),$(eval $(call case,$(call name,0.025,1.3,$(c))_rate$(t),numerics.dx=0.025 numerics.cfl=$(c) model.erosion_strain="rate" model.erosion_time=$(t)))))
+rate: $(foreach c,$(RATE_CASES),$(OUT)/$(c)/run/summary.json)
 
 # 12.5 mm with the D13 bars as composite cells (steel fraction 0.85), the reading before
 # docs/model.md 9.19: the run of docs/tradeoffs.md, "12.5 mm with the fixed crack".

@@ -1,8 +1,8 @@
 //! Erosion (METHOD.md section 6, paper Eq. 23).
 //!
 //! `eps_eff = (2/3) sqrt(max(0, e11^2 + e22^2 + e33^2 + 5 (e11 e22 + e22 e33 + e33 e11)
-//! + 3 (e12^2 + e23^2 + e31^2)))` of the one-step strain increment (default) or of the total
-//! strain. A particle beyond the limit is eroded: it keeps mass and momentum, its stress is zero
+//! + 3 (e12^2 + e23^2 + e31^2)))` of the one-step strain increment (default), of the total
+//! strain, or of the strain rate times a fixed time (`rate`, docs/model.md 21). A particle beyond the limit is eroded: it keeps mass and momentum, its stress is zero
 //! from then on, its smoothing length shrinks by `erosion_h_factor`, and it stays in contact.
 
 use rcsph_exchange::scene::{ErosionStrain, Model};
@@ -25,13 +25,17 @@ pub fn erode(flags: &mut u8, stress: &mut Sym6, h: &mut f64, model: &Model) {
     *h *= model.erosion_h_factor;
 }
 
-/// Whether a particle with this step's strain increment and total strain erodes now.
-pub fn erodes(model: &Model, increment: &Sym6, total: &Sym6) -> bool {
+/// Whether a particle with this step's strain increment (over the step `dt`) and total strain
+/// erodes now.
+pub fn erodes(model: &Model, increment: &Sym6, total: &Sym6, dt: f64) -> bool {
     let e = match model.erosion_strain {
-        ErosionStrain::Increment => increment,
-        ErosionStrain::Total => total,
+        ErosionStrain::Increment => effective_strain(increment),
+        ErosionStrain::Total => effective_strain(total),
+        // `effective_strain` is homogeneous of degree one, so this is the effective strain of
+        // the increment over `erosion_time` at this step's rate.
+        ErosionStrain::Rate => effective_strain(increment) * (model.erosion_time / dt),
     };
-    effective_strain(e) > model.erosion_limit
+    e > model.erosion_limit
 }
 
 #[cfg(test)]
@@ -54,7 +58,29 @@ mod tests {
             erosion_limit: 1e-4,
             ..Model::default()
         };
-        assert!(erodes(&m, &[2e-4, 0.0, 0.0, 0.0, 0.0, 0.0], &[0.0; 6]));
-        assert!(!erodes(&m, &[1e-4, 0.0, 0.0, 0.0, 0.0, 0.0], &[1.0; 6]));
+        assert!(erodes(
+            &m,
+            &[2e-4, 0.0, 0.0, 0.0, 0.0, 0.0],
+            &[0.0; 6],
+            1e-6
+        ));
+        assert!(!erodes(
+            &m,
+            &[1e-4, 0.0, 0.0, 0.0, 0.0, 0.0],
+            &[1.0; 6],
+            1e-6
+        ));
+        // The rate reading: an increment of 1.2e-4 (effective 0.8e-4) over 0.5 us is a rate
+        // whose increment over erosion_time = 1 us is 1.6e-4 effective: beyond the limit; over
+        // 2 us it is 0.4e-4, below it.
+        let r = Model {
+            erosion_strain: ErosionStrain::Rate,
+            erosion_time: 1e-6,
+            ..m.clone()
+        };
+        let e = [1.2e-4, 0.0, 0.0, 0.0, 0.0, 0.0];
+        assert!(erodes(&r, &e, &[0.0; 6], 0.5e-6));
+        assert!(!erodes(&r, &e, &[0.0; 6], 2e-6));
+        assert!(!erodes(&m, &e, &[0.0; 6], 0.5e-6));
     }
 }

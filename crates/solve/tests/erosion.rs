@@ -168,3 +168,71 @@ poisson_ratio = 0.2
     }
     assert_eq!(s.row().eroded, torn.len());
 }
+
+/// The particles eroded by the first step of a 9^3 block stretched along x at the strain rate
+/// `k` (v = (k x, 0, 0)), under the erosion reading `reading` and the step `cfl`.
+/// Returns the eroded particles' indices, how many of them are among the 27 three layers inside
+/// (whose supports are full, so that they see the rate exactly), and the step.
+fn eroded_by_a_stretch(reading: &str, cfl: f64, k: f64) -> (Vec<usize>, usize, f64) {
+    let sc = scene(&format!(
+        r#"
+[model]
+average_velocity = false
+erosion = true
+erosion_strain = "{reading}"
+erosion_limit = 1e-4
+erosion_time = 1e-6
+[numerics]
+dx = 0.01
+cfl = {cfl}
+gravity = [0.0, 0.0, 0.0]
+viscosity_alpha = 0.0
+viscosity_beta = 0.0
+[materials.block]
+model = "elastic"
+density = 2350.0
+youngs_modulus = 20.5e9
+poisson_ratio = 0.17
+"#
+    ));
+    let set = particle_set(
+        sc.clone(),
+        vec![Part::new(lattice([-0.045; 3], [0.045; 3], 0.01), "block")
+            .velocity(move |p| [k * p[0], 0.0, 0.0])],
+    );
+    let mut s = Solver::new(&set, sc).unwrap();
+    s.step();
+    let st = &s.state;
+    let eroded: Vec<usize> = (0..st.len())
+        .filter(|&i| st.flags[i] & flag::ERODED != 0)
+        .collect();
+    let inner = eroded
+        .iter()
+        .filter(|&&i| st.pos[i].iter().all(|x| x.abs() < 0.015))
+        .count();
+    (eroded, inner, s.clock.dt)
+}
+
+/// The `rate` reading (docs/model.md 21) erodes by the strain rate, whatever the step; the
+/// METHOD.md reading (`increment`, the strain of one step) erodes the same stretch at cfl 0.5
+/// and not at cfl 0.1. Uniaxial strain at the rate k has the effective strain rate (2/3) k, so
+/// with 1e-4 over 1 us the rate reading's threshold is k = 150 / s.
+#[test]
+fn the_rate_reading_erodes_the_same_stretch_at_any_step() {
+    for (k, erodes) in [(120.0, false), (200.0, true)] {
+        let (slow, inner, dt_slow) = eroded_by_a_stretch("rate", 0.1, k);
+        let (fast, _, dt_fast) = eroded_by_a_stretch("rate", 0.5, k);
+        assert!(dt_fast > 4.9 * dt_slow, "steps {dt_slow} and {dt_fast}");
+        assert_eq!(slow, fast, "k = {k}: the rate reading depends on the step");
+        assert_eq!(inner, if erodes { 27 } else { 0 }, "k = {k}: {slow:?}");
+    }
+    // The one-step increment: (2/3) k dt > 1e-4 needs dt > 0.75 us at k = 200.
+    let (slow, _, dt_slow) = eroded_by_a_stretch("increment", 0.1, 200.0);
+    let (fast, inner, dt_fast) = eroded_by_a_stretch("increment", 0.5, 200.0);
+    assert!(
+        dt_slow < 0.75e-6 && dt_fast > 0.75e-6,
+        "steps {dt_slow} and {dt_fast}"
+    );
+    assert!(slow.is_empty(), "{} eroded at cfl 0.1", slow.len());
+    assert_eq!(inner, 27, "{fast:?}");
+}

@@ -166,6 +166,9 @@ pub enum ErosionStrain {
     Increment,
     /// Total strain.
     Total,
+    /// The strain rate times `erosion_time`: the increment over a fixed time instead of over
+    /// the step, so that the criterion does not depend on the step (docs/model.md 21).
+    Rate,
 }
 
 /// Physics switches. Each costs nothing when off.
@@ -188,6 +191,8 @@ pub struct Model {
     pub erosion_strain: ErosionStrain,
     /// `(eps_eff)_lim` of Eq. 23.
     pub erosion_limit: f64,
+    /// The time the `rate` reading takes its increment over, in seconds.
+    pub erosion_time: f64,
     /// Smoothing-length factor of an eroded particle.
     pub erosion_h_factor: f64,
     /// Monaghan's artificial stress (Gray et al. 2001).
@@ -225,6 +230,7 @@ impl Default for Model {
             erosion: false,
             erosion_strain: ErosionStrain::Increment,
             erosion_limit: 100e-6,
+            erosion_time: 1e-6,
             erosion_h_factor: 0.5,
             artificial_stress: false,
             artificial_stress_epsilon: 0.3,

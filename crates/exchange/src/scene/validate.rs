@@ -166,6 +166,7 @@ impl Checker<'_> {
         let m = &self.scene.model;
         self.within("model.psi", m.psi, 0.0, 1.0, "a number in [0, 1]")?;
         self.positive("model.erosion_limit", m.erosion_limit)?;
+        self.positive("model.erosion_time", m.erosion_time)?;
         self.within(
             "model.erosion_h_factor",
             m.erosion_h_factor,

@@ -178,7 +178,7 @@ impl Solver {
                                 let mid = [0, 1, 2, 3, 4, 5].map(|k| 0.5 * (old[k] + stress[k]));
                                 *work = vol * ddot(&mid, &deps);
                                 *diss = vol * q;
-                                if model.erosion && erosion::erodes(model, &deps, strain) {
+                                if model.erosion && erosion::erodes(model, &deps, strain, dt) {
                                     erosion::erode(flags, stress, h, model);
                                 }
                             }
