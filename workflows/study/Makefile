@@ -69,12 +69,13 @@ NOERO_CASES := $(foreach d,$(NOERO_DXS),$(call name,$(d),1.3,0.3)_noerosion)
 $(foreach d,$(NOERO_DXS),$(eval $(call case,$(call name,$(d),1.3,0.3)_noerosion,numerics.dx=$(d) model.erosion=false)))
 
 # The erosion criterion read as a rate (model.erosion_strain = "rate", docs/model.md 21) at the
-# cfl values of the sweep: does the answer still depend on the step? RATE_TIME is its
+# cfl values of the sweep: does the answer still depend on the step? RATE_TIMES are its
 # erosion_time: 1 us (the default: the 10 mm model's step) and the 25 mm model's own step.
+RATE_DXS ?= 0.025
 RATE_CFLS ?= 0.1 0.3 0.5
 RATE_TIMES ?= 1e-6 2.36e-6
-RATE_CASES := $(foreach t,$(RATE_TIMES),$(foreach c,$(RATE_CFLS),$(call name,0.025,1.3,$(c))_rate$(t)))
-$(foreach t,$(RATE_TIMES),$(foreach c,$(RATE_CFLS),$(eval $(call case,$(call name,0.025,1.3,$(c))_rate$(t),numerics.dx=0.025 numerics.cfl=$(c) model.erosion_strain="rate" model.erosion_time=$(t)))))
+RATE_CASES := $(foreach d,$(RATE_DXS),$(foreach t,$(RATE_TIMES),$(foreach c,$(RATE_CFLS),$(call name,$(d),1.3,$(c))_rate$(t))))
+$(foreach d,$(RATE_DXS),$(foreach t,$(RATE_TIMES),$(foreach c,$(RATE_CFLS),$(eval $(call case,$(call name,$(d),1.3,$(c))_rate$(t),numerics.dx=$(d) numerics.cfl=$(c) model.erosion_strain="rate" model.erosion_time=$(t))))))
 rate: $(foreach c,$(RATE_CASES),$(OUT)/$(c)/run/summary.json)
 
 # 12.5 mm with the D13 bars as composite cells (steel fraction 0.85), the reading before
