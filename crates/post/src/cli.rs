@@ -149,13 +149,20 @@ fn execute(cli: Cli) -> Result<(), PostError> {
             let worst = rows.iter().fold((0.0, 0.0), |(g, p): (f64, f64), r| {
                 (g.max(r.max_spacing), p.max(r.pairing))
             });
-            println!(
-                "wrote {} ({} bar lines; largest spacing {:.3} dx, largest pairing {:.3} dx)",
-                output.display(),
-                rows.len(),
-                worst.0,
-                worst.1
-            );
+            if rows.is_empty() {
+                println!(
+                    "wrote {} (no main-bar particles in the frames: the header only)",
+                    output.display()
+                );
+            } else {
+                println!(
+                    "wrote {} ({} bar lines; largest spacing {:.3} dx, largest pairing {:.3} dx)",
+                    output.display(),
+                    rows.len(),
+                    worst.0,
+                    worst.1
+                );
+            }
         }
         (None, Some(rundir)) => {
             let report = post_run(
