@@ -37,6 +37,9 @@ pub struct BarLine {
 /// lattice spacings (the rows of a bar's section are `dx` apart).
 const SAME_ROW: f64 = 0.25;
 
+/// A line being gathered: its initial y and z, and its members as (initial x, particle).
+type Row = (f64, f64, Vec<(f64, usize)>);
+
 /// The main-bar lines of `frame`, ordered by initial z, then y. Lines of fewer than two
 /// particles have no spacing and are left out. Refused: a frame without two columns of beam
 /// particles (no lattice spacing).
@@ -44,13 +47,11 @@ pub fn bar_lines(frame: &Frame) -> std::result::Result<Vec<BarLine>, String> {
     let dx = crate::sections::lattice_spacing(frame)
         .ok_or("the frame has fewer than two columns of beam particles along x")?;
     let initial = |p: usize| [0, 1, 2].map(|k| frame.position[p][k] - frame.displacement[p][k]);
-    // (initial y, initial z, members as (initial x, particle)).
-    let mut rows: Vec<(f64, f64, Vec<(f64, usize)>)> = Vec::new();
+    let mut rows: Vec<Row> = Vec::new();
     for p in (0..frame.len()).filter(|&p| frame.tag[p] == Tag::MainBar as u8) {
         let x0 = initial(p);
-        let near = |r: &(f64, f64, Vec<(f64, usize)>)| {
-            (r.0 - x0[1]).abs() < SAME_ROW * dx && (r.1 - x0[2]).abs() < SAME_ROW * dx
-        };
+        let near =
+            |r: &Row| (r.0 - x0[1]).abs() < SAME_ROW * dx && (r.1 - x0[2]).abs() < SAME_ROW * dx;
         match rows.iter_mut().find(|r| near(r)) {
             Some(r) => r.2.push((x0[0], p)),
             None => rows.push((x0[1], x0[2], vec![(x0[0], p)])),

@@ -41,6 +41,11 @@ poisson_ratio = 0.2
 /// `|x| <= 5 dx`, `|y| <= 25 dx`, `|z| <= 3 dx` stretched along x at 20 /s; the particles on the
 /// line y = z = 0 are tagged main bar.
 fn run(artificial: bool, on: &str) -> (Vec<[f64; 3]>, Vec<[f64; 3]>) {
+    run_block(artificial, on, Tag::MainBar)
+}
+
+/// [`run`] with the line's particles tagged `line_tag`.
+fn run_block(artificial: bool, on: &str, line_tag: Tag) -> (Vec<[f64; 3]>, Vec<[f64; 3]>) {
     let sc = scene(&scene_text(artificial, on));
     // Cell centres of the box `[-5.5, 5.5] x [-25.5, 25.5] x [-3.5, 3.5] dx`: lattice points
     // at whole multiples of dx, the line y = z = 0 among them.
@@ -55,7 +60,7 @@ fn run(artificial: bool, on: &str) -> (Vec<[f64; 3]>, Vec<[f64; 3]>) {
     let set = particle_set(
         sc.clone(),
         vec![
-            Part::new(bar, "block").tag(Tag::MainBar).velocity(stretch),
+            Part::new(bar, "block").tag(line_tag).velocity(stretch),
             Part::new(rest, "block")
                 .tag(Tag::Concrete)
                 .velocity(stretch),
@@ -95,4 +100,15 @@ fn bars_only_leaves_the_concrete_far_from_the_bars_as_without_the_artificial_str
     // The bar particles carry R in both.
     assert_eq!(differ(&bars, &off, &bar), bar.len());
     assert_eq!(differ(&all, &off, &bar), bar.len());
+}
+
+/// A block without bars: `"bars"` leaves the artificial stress nothing to carry, and its pass is
+/// skipped (it would add zeros); every particle moves exactly as with the artificial stress off.
+#[test]
+fn bars_only_without_bars_is_the_run_without_the_artificial_stress() {
+    let (_, off) = run_block(false, "all", Tag::Concrete);
+    let (_, bars) = run_block(true, "bars", Tag::Concrete);
+    let (_, all) = run_block(true, "all", Tag::Concrete);
+    assert_eq!(bars, off);
+    assert_ne!(all, off);
 }

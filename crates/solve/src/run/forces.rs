@@ -70,7 +70,9 @@ impl Solver {
         ws.drho.resize(n, 0.0);
         ws.lgrad.resize(n, [0.0; 9]);
         ws.sfac.resize(n_ext, [0.0; 6]);
-        let artificial = model.artificial_stress;
+        // With "bars" and no bar every R is zero, and so is the pass's every term.
+        let artificial = model.artificial_stress
+            && (model.artificial_stress_on == ArtificialStressOn::All || self.d.any_rebar);
         let corrected = self.scene.numerics.kernel_correction;
         let volume = self.scene.numerics.stress_form == StressForm::Volume;
         if artificial {

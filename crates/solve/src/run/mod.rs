@@ -133,6 +133,9 @@ struct Derived {
     dt_contact: f64,
     /// `W(dx, h0)` for the artificial stress.
     w_dx: f64,
+    /// Whether any particle is a main bar or a link: with `artificial_stress_on = "bars"` and
+    /// none, the artificial stress has no `R` to carry and its pass is skipped.
+    any_rebar: bool,
     /// Verlet skin of the neighbour lists.
     skin: f64,
     names: Vec<String>,

@@ -161,6 +161,7 @@ impl Solver {
             midspan_z0,
             dt_contact,
             w_dx: kernel::w(dx, h0),
+            any_rebar: state.tag.iter().any(|t| t.is_rebar()),
             names,
             skin: 0.3 * dx,
         };
