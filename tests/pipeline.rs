@@ -367,9 +367,12 @@ fn average_velocity_and_artificial_stress_keep_the_bars_whole() {
     };
     // The scene as it is: the quick run (the same model at 25 mm) at 20 ms.
     let scene = bar_reading(&quick_out().join("quick/run"), 0.02);
+    // As a quarter model: the half model's bars by symmetry at half the cost (largest spacing
+    // 1.170 dx, pairing 0.409 dx in both, 2026-12-22).
     let no_artificial = reading(&[
         "model.artificial_stress=false",
         "model.tension_damage=crack",
+        "model.symmetry=quarter",
     ]);
     let (gap, scene_gap) = (no_artificial.0, scene.0);
     let pairing = [scene.1, no_artificial.1];
