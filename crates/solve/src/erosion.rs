@@ -2,8 +2,9 @@
 //!
 //! `eps_eff = (2/3) sqrt(max(0, e11^2 + e22^2 + e33^2 + 5 (e11 e22 + e22 e33 + e33 e11)
 //! + 3 (e12^2 + e23^2 + e31^2)))` of the one-step strain increment (default), of the total
-//! strain, or of the strain rate times a fixed time (`rate`, docs/model.md 21). A particle beyond the limit is eroded: it keeps mass and momentum, its stress is zero
-//! from then on, its smoothing length shrinks by `erosion_h_factor`, and it stays in contact.
+//! strain, or of the strain rate times a fixed time (`rate`, docs/model.md 21). A particle
+//! beyond the limit is eroded: it keeps mass and momentum, its stress is zero from then on, its
+//! smoothing length shrinks by `erosion_h_factor`, and it stays in contact.
 
 use rcsph_exchange::scene::{ErosionStrain, Model};
 use rcsph_exchange::tensor::Sym6;
