@@ -32,6 +32,10 @@ pub struct Section {
     pub moment: f64,
     /// The main bars' share of `axial`.
     pub bar_force: f64,
+    /// Its tensile part: the sum over the bars that pull. With the top bars in compression and
+    /// the bottom ones in tension the net `bar_force` can be near zero while the bottom bars
+    /// carry the section's tension; this is that tension.
+    pub bar_tension: f64,
     /// The compressive (negative) and tensile parts of the rest of the column.
     pub concrete_compression: f64,
     pub concrete_tension: f64,
@@ -40,9 +44,10 @@ pub struct Section {
     /// not crack, the sign of a cell that does not let its bar go.
     pub lower_compression: f64,
     pub lower_tension: f64,
-    /// Heights (current z, m) of the bars' force and of the concrete compression: the force's
-    /// centroid, `None` where that force is zero.
-    pub bar_z: Option<f64>,
+    /// Heights (current z, m) of the bars' tension and of the concrete compression: each force's
+    /// centroid, `None` where that force is zero. (Not the centroid of the net bar force: with
+    /// bars of both signs that can lie outside the section.)
+    pub bar_tension_z: Option<f64>,
     pub compression_z: Option<f64>,
 }
 
@@ -117,11 +122,12 @@ fn section_at(frame: &Frame, col: f64, dx: f64) -> Section {
         axial: 0.0,
         moment: 0.0,
         bar_force: 0.0,
+        bar_tension: 0.0,
         concrete_compression: 0.0,
         concrete_tension: 0.0,
         lower_compression: 0.0,
         lower_tension: 0.0,
-        bar_z: None,
+        bar_tension_z: None,
         compression_z: None,
     };
     let z0 = |p: usize| frame.position[p][2] - frame.displacement[p][2];
@@ -139,7 +145,10 @@ fn section_at(frame: &Frame, col: f64, dx: f64) -> Section {
         s.moment -= f * (z(p) - z_c);
         if frame.tag[p] == Tag::MainBar as u8 {
             s.bar_force += f;
-            bar_fz += f * z(p);
+            if f > 0.0 {
+                s.bar_tension += f;
+                bar_fz += f * z(p);
+            }
         } else if f < 0.0 {
             s.concrete_compression += f;
             comp_fz += f * z(p);
@@ -153,14 +162,14 @@ fn section_at(frame: &Frame, col: f64, dx: f64) -> Section {
             }
         }
     }
-    s.bar_z = (s.bar_force != 0.0).then(|| bar_fz / s.bar_force);
+    s.bar_tension_z = (s.bar_tension != 0.0).then(|| bar_fz / s.bar_tension);
     s.compression_z = (s.concrete_compression != 0.0).then(|| comp_fz / s.concrete_compression);
     s
 }
 
 pub const CSV_HEADER: &str = "time_s,x_m,particles,axial_n,moment_nm,bar_force_n,\
-concrete_compression_n,concrete_tension_n,bar_z_m,compression_z_m,lower_compression_n,\
-lower_tension_n";
+bar_tension_n,concrete_compression_n,concrete_tension_n,bar_tension_z_m,compression_z_m,\
+lower_compression_n,lower_tension_n";
 
 /// The CSV of `rows`, one line per section (an undefined height is an empty field).
 pub fn to_csv(rows: &[Section]) -> String {
@@ -169,16 +178,17 @@ pub fn to_csv(rows: &[Section]) -> String {
     for r in rows {
         let _ = writeln!(
             out,
-            "{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{}",
             r.time,
             r.x,
             r.particles,
             r.axial,
             r.moment,
             r.bar_force,
+            r.bar_tension,
             r.concrete_compression,
             r.concrete_tension,
-            opt(r.bar_z),
+            opt(r.bar_tension_z),
             opt(r.compression_z),
             r.lower_compression,
             r.lower_tension
@@ -314,7 +324,8 @@ mod tests {
                 (r.lower_tension - lower[1]).abs() < 1e-6 * tens.abs(),
                 "{r:?}"
             );
-            assert!((r.bar_z.unwrap() - (0.015 - w)).abs() < 1e-12);
+            assert_eq!(r.bar_tension, r.bar_force);
+            assert!((r.bar_tension_z.unwrap() - (0.015 - w)).abs() < 1e-12);
         }
         // Bending alone (k > 0: the top in compression, the soffit in tension) is a sagging
         // moment k I, I = sum a (z - z_mid)^2 over the 30 particles (the bar's share aside).
@@ -334,7 +345,33 @@ mod tests {
         // Its axial force is minus that of the concrete missing at the bar, -k a (z_mid - z_bar).
         let n_missing = -k * a * (z_mid - 0.015);
         assert!(r.moment > 0.0 && (r.axial - n_missing).abs() < 1e-9 * n_missing.abs());
-        assert!(r.bar_z.is_none());
+        assert!(r.bar_tension_z.is_none());
+    }
+
+    #[test]
+    fn the_bars_tension_and_its_height_leave_out_the_bars_in_compression() {
+        // Bending: the bottom bar (z = 15 mm) pulls with fb; a top particle (z = 85 mm) made a
+        // bar keeps the bending stress, a compression. The net force nearly cancels, and its
+        // centroid would lie far outside the 100 mm section; the tension's is the bottom bar.
+        let (k, fb, w) = (2e9, 69e6, 0.0);
+        let (mut f, z_mid) = beam(k, 0.0, fb, w);
+        let top = (0..f.len())
+            .find(|&p| {
+                f.position[p][0] < 0.01
+                    && f.position[p][1].abs() < 1e-12
+                    && (f.position[p][2] - 0.085).abs() < 1e-12
+            })
+            .unwrap();
+        f.tag[top] = Tag::MainBar as u8;
+        let s_top = -k * (0.085 - z_mid);
+        assert_eq!(f.stress[top][0], s_top);
+        let r = sections(&f, &[0.005]).unwrap()[0];
+        let a = 1e-4;
+        assert!((r.bar_force - (fb + s_top) * a).abs() < 1e-9, "{r:?}");
+        assert!((r.bar_tension - fb * a).abs() < 1e-9, "{r:?}");
+        assert!((r.bar_tension_z.unwrap() - 0.015).abs() < 1e-12, "{r:?}");
+        let net_z = (fb * 0.015 + s_top * 0.085) / (fb + s_top);
+        assert!(!(0.0..=0.1).contains(&net_z), "{net_z}");
     }
 
     #[test]

@@ -295,6 +295,12 @@ fn sections_sum_the_columns_stresses() {
             "{row:?} vs {n}"
         );
         assert!((row[col("bar_force_n")] - bars).abs() < 1e-9 * bars.abs());
+        let pull: f64 = members
+            .iter()
+            .filter(|&&p| beam.tag(p) == rcsph_exchange::Tag::MainBar as u8)
+            .map(|&p| (frame.stress[p][0] * a).max(0.0))
+            .sum();
+        assert!((row[col("bar_tension_n")] - pull).abs() <= 1e-9 * pull.abs());
         assert_eq!(row[col("time_s")], FRAME_TIMES[4]);
     }
     let o = post(&["sections", r, "--at", "3.0", "-o", c]);
