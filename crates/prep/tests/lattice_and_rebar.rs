@@ -360,13 +360,14 @@ fn beam_keeps_its_nominal_mass_with_composite_rebar_cells() {
             p.full_mass,
             p.nominal_mass
         );
-        // Every bar and link cell below half a steel area (model.steel_cell_fraction) is steel
+        // Every bar and link cell below the steel fraction model.steel_cell_fraction is steel
         // plus the beam's concrete.
+        let from = s.scene.model.steel_cell_fraction;
         for k in (0..s.len()).filter(|&k| s.tag[k].is_rebar()) {
             let inst = &s.materials[s.material[k] as usize];
             assert_eq!(
                 inst.matrix.as_deref(),
-                (inst.scale < 0.5).then_some("concrete"),
+                (inst.scale < from).then_some("concrete"),
                 "dx {dx}: {}",
                 inst.label()
             );
@@ -374,10 +375,12 @@ fn beam_keeps_its_nominal_mass_with_composite_rebar_cells() {
     }
 }
 
-/// `model.steel_cell_fraction` (default 0.5, docs/model.md 9.19): the K2000 D13 bars, steel
+/// `model.steel_cell_fraction` (default 0.3, docs/model.md 9.19): the K2000 D13 bars, steel
 /// fraction 0.85 at dx = 12.5 mm, are scaled steel alone by default and composite cells with
-/// the fraction at 1 (the reading before); at 16.7 mm (0.48) they are composite either way, and
-/// the links (at most 0.18) always; the bars' E A, fy A and steel mass do not change.
+/// the fraction at 1 (the reading before 2026-12-21); at 16.7 mm (0.48) they are steel alone by
+/// default and composite with the fraction at 0.5 (the default of 2026-12-21), at 25 mm (0.21)
+/// composite; the links (at most 0.18) always composite; the bars' E A, fy A and steel mass do
+/// not change.
 #[test]
 fn mostly_steel_cells_are_steel_alone_from_the_steel_cell_fraction() {
     // The distinct (steel fraction, matrix) of the main-bar cells.
@@ -416,7 +419,10 @@ fn mostly_steel_cells_are_steel_alone_from_the_steel_cell_fraction() {
     let default = at("0.0125", &[]);
     let before = at("0.0125", &["model.steel_cell_fraction=1.0"]);
     let coarse = at("0.0166666666666667", &[]);
+    let coarse_half = at("0.0166666666666667", &["model.steel_cell_fraction=0.5"]);
+    let coarsest = at("0.025", &[]);
     let (d, b, c) = (bars(&default), bars(&before), bars(&coarse));
+    let (ch, cc) = (bars(&coarse_half), bars(&coarsest));
     assert_eq!(d.len(), 1, "{d:?}");
     assert!((d[0].0 - 0.8495).abs() < 1e-4 && d[0].1.is_none(), "{d:?}");
     assert_eq!(b.len(), 1, "{b:?}");
@@ -426,11 +432,19 @@ fn mostly_steel_cells_are_steel_alone_from_the_steel_cell_fraction() {
     );
     assert_eq!(bars_ea(&default), bars_ea(&before), "E A of the bars");
     assert_eq!(c.len(), 1, "{c:?}");
+    assert!((c[0].0 - 0.4778).abs() < 1e-4 && c[0].1.is_none(), "{c:?}");
+    assert_eq!(ch.len(), 1, "{ch:?}");
     assert!(
-        c[0].0 < 0.5 && c[0].1.as_deref() == Some("concrete"),
-        "{c:?}"
+        ch[0].0 == c[0].0 && ch[0].1.as_deref() == Some("concrete"),
+        "{ch:?}"
     );
-    for p in [&default, &before, &coarse] {
+    assert_eq!(bars_ea(&coarse), bars_ea(&coarse_half), "E A of the bars");
+    assert_eq!(cc.len(), 1, "{cc:?}");
+    assert!(
+        cc[0].0 < 0.3 && cc[0].1.as_deref() == Some("concrete"),
+        "{cc:?}"
+    );
+    for p in [&default, &before, &coarse, &coarse_half, &coarsest] {
         assert!(links_composite(p));
     }
 }

@@ -207,7 +207,8 @@ pub struct Model {
     pub axial_bars: bool,
     /// The steel fraction from which a rebar cell is scaled steel alone instead of a composite
     /// with the beam's concrete (docs/model.md 9.19); 1 keeps every cell that the bar does not
-    /// fill a composite, the reading before.
+    /// fill a composite, the reading before. The default 0.3 is about where scaled steel
+    /// becomes as heavy as the concrete it replaces (2350 / 7850 = 0.30 for K2000).
     pub steel_cell_fraction: f64,
     /// How the beam and the bodies act on each other.
     pub body_interaction: BodyInteraction,
@@ -237,7 +238,7 @@ impl Default for Model {
             artificial_stress_n: 4.0,
             artificial_stress_on: ArtificialStressOn::All,
             axial_bars: true,
-            steel_cell_fraction: 0.5,
+            steel_cell_fraction: 0.3,
             body_interaction: BodyInteraction::Kernel,
             plane_strain: None,
         }
