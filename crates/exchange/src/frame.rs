@@ -48,6 +48,12 @@ impl Frame {
         self.position.is_empty()
     }
 
+    /// Particle `p`'s initial position: where it sat on the lattice (current position minus
+    /// displacement), which the post-processors group particles by.
+    pub fn initial_position(&self, p: usize) -> [f64; 3] {
+        [0, 1, 2].map(|k| self.position[p][k] - self.displacement[p][k])
+    }
+
     /// Checks that every per-particle array has the same length; a decoded file that fails this
     /// was written by a broken producer.
     pub fn check_lengths(&self) -> Result<(), String> {

@@ -46,7 +46,7 @@ type Row = (f64, f64, Vec<(f64, usize)>);
 pub fn bar_lines(frame: &Frame) -> std::result::Result<Vec<BarLine>, String> {
     let dx = crate::sections::lattice_spacing(frame)
         .ok_or("the frame has fewer than two columns of beam particles along x")?;
-    let initial = |p: usize| [0, 1, 2].map(|k| frame.position[p][k] - frame.displacement[p][k]);
+    let initial = |p: usize| frame.initial_position(p);
     let mut rows: Vec<Row> = Vec::new();
     for p in (0..frame.len()).filter(|&p| frame.tag[p] == Tag::MainBar as u8) {
         let x0 = initial(p);

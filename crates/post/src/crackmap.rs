@@ -56,7 +56,7 @@ fn lattice_spacing(frame: &Frame, particles: &[usize]) -> Option<f64> {
     let spacing = |axis: usize| {
         let mut v: Vec<f64> = particles
             .iter()
-            .map(|&i| frame.position[i][axis] - frame.displacement[i][axis])
+            .map(|&i| frame.initial_position(i)[axis])
             .collect();
         v.sort_by(f64::total_cmp);
         let span = v.last()? - v.first()?;

@@ -68,7 +68,7 @@ fn is_beam(tag: u8) -> bool {
 }
 
 fn initial_x(frame: &Frame, p: usize) -> f64 {
-    frame.position[p][0] - frame.displacement[p][0]
+    frame.initial_position(p)[0]
 }
 
 /// The distinct initial x of the beam particles (their lattice columns), increasing.
@@ -130,7 +130,7 @@ fn section_at(frame: &Frame, col: f64, dx: f64) -> Section {
         bar_tension_z: None,
         compression_z: None,
     };
-    let z0 = |p: usize| frame.position[p][2] - frame.displacement[p][2];
+    let z0 = |p: usize| frame.initial_position(p)[2];
     let (lo, hi) = members
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &p| {

@@ -7,33 +7,37 @@ use common::*;
 use rcsph_solve::run::Solver;
 use rcsph_solve::state::flag;
 
-const SCENE: &str = r#"
+/// The elastic block of the erosion scenes at dx = 10 mm, without viscosity or gravity, after
+/// the scene's `[model]` table and its own `[numerics]` lines.
+fn block_scene(model: &str, numerics: &str, rest: &str) -> rcsph_exchange::Scene {
+    scene(&format!(
+        r#"
 [model]
 average_velocity = false
 erosion = true
-erosion_strain = "total"
-erosion_limit = 2e-4
+{model}
 [numerics]
 dx = 0.01
 gravity = [0.0, 0.0, 0.0]
 viscosity_alpha = 0.0
 viscosity_beta = 0.0
+{numerics}
 [materials.block]
 model = "elastic"
 density = 2350.0
 youngs_modulus = 20.5e9
 poisson_ratio = 0.17
-[impactor]
-mass = 10.0
-velocity = 20.0
-shape = "flat"
-size = [0.04, 0.04]
-position = [0.0, 0.0, 0.05]
-"#;
+{rest}"#
+    ))
+}
 
 #[test]
 fn eroded_particles_keep_mass_and_momentum_and_lose_stress() {
-    let sc = scene(SCENE);
+    let sc = block_scene(
+        "erosion_strain = \"total\"\nerosion_limit = 2e-4",
+        "",
+        "[impactor]\nmass = 10.0\nvelocity = 20.0\nshape = \"flat\"\nsize = [0.04, 0.04]\nposition = [0.0, 0.0, 0.05]",
+    );
     let set = particle_set(
         sc.clone(),
         vec![Part::new(
@@ -174,27 +178,11 @@ poisson_ratio = 0.2
 /// Returns the eroded particles' indices, how many of them are among the 27 three layers inside
 /// (whose supports are full, so that they see the rate exactly), and the step.
 fn eroded_by_a_stretch(reading: &str, cfl: f64, k: f64) -> (Vec<usize>, usize, f64) {
-    let sc = scene(&format!(
-        r#"
-[model]
-average_velocity = false
-erosion = true
-erosion_strain = "{reading}"
-erosion_limit = 1e-4
-erosion_time = 1e-6
-[numerics]
-dx = 0.01
-cfl = {cfl}
-gravity = [0.0, 0.0, 0.0]
-viscosity_alpha = 0.0
-viscosity_beta = 0.0
-[materials.block]
-model = "elastic"
-density = 2350.0
-youngs_modulus = 20.5e9
-poisson_ratio = 0.17
-"#
-    ));
+    let sc = block_scene(
+        &format!("erosion_strain = \"{reading}\"\nerosion_limit = 1e-4\nerosion_time = 1e-6"),
+        &format!("cfl = {cfl}"),
+        "",
+    );
     let set = particle_set(
         sc.clone(),
         vec![Part::new(lattice([-0.045; 3], [0.045; 3], 0.01), "block")
