@@ -11,6 +11,7 @@
 #   make -C workflows/study barcells              10 mm with composite instead of steel-only bar cells
 #   make -C workflows/study barsteel              12.5 mm with 15 mm steel-only bars
 #   make -C workflows/study composite             12.5 mm with composite D13 bar cells (the reading before 9.19)
+#   make -C workflows/study steel25               25 mm with steel-alone D13 bar cells (as at 16.7 mm and finer)
 #   make -C workflows/study table                 out/table.md from every finished run
 #   make -C workflows/study table EARLIER=F       ... and the rows in F of runs out/ no longer has
 #   make -C workflows/study figures               history overlays, out/*.png, copied to docs/figures/study_*
@@ -39,7 +40,7 @@ DXS     ?= 0.025 0.0166666666666667 0.0125
 ETAS    ?= 1.2 1.5
 CFLS    ?= 0.1 0.5
 
-.PHONY: resolution eta cfl noerosion rate quarter impactor corrected tensionoff elastic barcells barsteel composite table figures pareto tools
+.PHONY: resolution eta cfl noerosion rate quarter impactor corrected tensionoff elastic barcells barsteel composite steel25 table figures pareto tools
 .SECONDARY:
 .DELETE_ON_ERROR:
 
@@ -82,6 +83,13 @@ rate: $(foreach c,$(RATE_CASES),$(OUT)/$(c)/run/summary.json)
 # docs/model.md 9.19: the run of docs/tradeoffs.md, "12.5 mm with the fixed crack".
 $(eval $(call case,$(call name,0.0125,1.3,0.3)_composite,numerics.dx=0.0125 model.steel_cell_fraction=1.0))
 composite: $(OUT)/$(call name,0.0125,1.3,0.3)_composite/run/summary.json
+
+# 25 mm with the D13 bars as scaled steel alone (steel fraction 0.21, below the default
+# steel_cell_fraction of 0.3, so composite by default): with it the bars are the same kind of
+# particle at 25, 16.7, 12.5 and 10 mm, a fourth point for the Richardson step of
+# docs/tradeoffs.md ("Four steel-alone points").
+$(eval $(call case,$(call name,0.025,1.3,0.3)_steel,numerics.dx=0.025 model.steel_cell_fraction=0.2))
+steel25: $(OUT)/$(call name,0.025,1.3,0.3)_steel/run/summary.json
 
 # The corrected kernel gradient (numerics.kernel_correction, docs/model.md 15).
 CORR_DXS ?= 0.025 0.0166666666666667
