@@ -15,6 +15,10 @@ K2000 section (150 x 250 mm) unless given.
   probe.py crushed RUN             crushed particles: how many have a positive total volumetric
                                    strain (its median), how many lie in the bottom half of the
                                    section and more than 0.2 m from mid-span
+  probe.py cap RUN SC DEPTH         concrete particles whose cap has yielded (compression damage
+                                   D > 0, which starts there): how many, how many within 20 mm of
+                                   the top face (initial z > DEPTH - 0.02), the largest D, and the
+                                   largest mean pressure -I1/3 against the compressive strength SC
   probe.py overstrength RUN        concrete particles whose largest principal stress exceeds st:
                                    how many, how many cracked, the largest, their median damage
   probe.py bars RUN DX             along the first bottom bar from mid-span: the spacing to the
@@ -120,6 +124,17 @@ def crushed(run, depth=0.25):
         med = np.median(ev[c]) if c.any() else 0.0
         print(name, "crushed %d, with tr(eps) > 0 %d (median %+.3f), bottom half %d, x > 0.2 m %d"
               % (c.sum(), (c & (ev > 0)).sum(), med, (c & (x0[:, 2] < 0.5 * depth)).sum(), (c & (x0[:, 0] > 0.2)).sum()))
+
+
+def cap(run, sc, depth):
+    for name, x0, d in frames(run):
+        conc = d["material"] == 0
+        dc = d["damage_compression"].ravel()
+        yielded = conc & (dc > 0)
+        top = yielded & (x0[:, 2] > depth - 0.02)
+        p = -np.trace(d["stress"].reshape(-1, 3, 3), axis1=1, axis2=2) / 3.0
+        print(name, "cap yielded %d (top 20 mm %d), largest D %.2e, largest pressure %.2f sc"
+              % (yielded.sum(), top.sum(), dc[conc].max(), p[conc].max() / sc))
 
 
 def overstrength(run, st=3.16e6):
@@ -284,6 +299,8 @@ if __name__ == "__main__":
         crushed(args[0])
     elif cmd == "overstrength":
         overstrength(args[0])
+    elif cmd == "cap":
+        cap(args[0], float(args[1]), float(args[2]))
     elif cmd == "bars":
         bars(args[0], float(args[1]))
     elif cmd == "column":
