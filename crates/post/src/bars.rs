@@ -46,10 +46,9 @@ type Row = (f64, f64, Vec<(f64, usize)>);
 pub fn bar_lines(frame: &Frame) -> std::result::Result<Vec<BarLine>, String> {
     let dx = crate::sections::lattice_spacing(frame)
         .ok_or("the frame has fewer than two columns of beam particles along x")?;
-    let initial = |p: usize| frame.initial_position(p);
     let mut rows: Vec<Row> = Vec::new();
     for p in (0..frame.len()).filter(|&p| frame.tag[p] == Tag::MainBar as u8) {
-        let x0 = initial(p);
+        let x0 = frame.initial_position(p);
         let near =
             |r: &Row| (r.0 - x0[1]).abs() < SAME_ROW * dx && (r.1 - x0[2]).abs() < SAME_ROW * dx;
         match rows.iter_mut().find(|r| near(r)) {
@@ -73,7 +72,13 @@ pub fn bar_lines(frame: &Frame) -> std::result::Result<Vec<BarLine>, String> {
             })
             .collect();
         let n = members.len() as f64;
-        let mean = |k: usize| members.iter().map(|&(_, p)| initial(p)[k]).sum::<f64>() / n;
+        let mean = |k: usize| {
+            members
+                .iter()
+                .map(|&(_, p)| frame.initial_position(p)[k])
+                .sum::<f64>()
+                / n
+        };
         out.push(BarLine {
             time: frame.time,
             y: mean(1),
