@@ -5,12 +5,15 @@
 //! impact run rebuilds every few hundred steps), then with a fresh search every step.
 //!
 //! `cargo bench -p rcsph-solve` (env `RCSPH_BENCH_N` = particles per edge, `RCSPH_BENCH_STEPS`,
-//! `RCSPH_BENCH_FORM` = `volume` (default) or `density`, the `numerics.stress_form`).
+//! `RCSPH_BENCH_FORM` = `volume` (default) or `density`, the `numerics.stress_form`,
+//! `RCSPH_BENCH_MODES` = `reused`, `fresh` or `both`, `RCSPH_BENCH_CODE` = `scalar` to time
+//! the scalar passes where the CPU runs the AVX2 ones).
 
 #[path = "../tests/common/mod.rs"]
 mod common;
 
 use common::*;
+use rcsph_solve::passes::Code;
 use rcsph_solve::run::Solver;
 use std::time::Instant;
 
@@ -50,12 +53,25 @@ fn main() {
         ],
     );
     let n = set.len();
-    println!("elastic block: {n} particles ({edge}^3), eta 1.3, stress form {form}, {steps} timed steps after 2 warm-up steps");
+    // `RCSPH_BENCH_CODE` = `scalar` or the fastest this CPU runs (default): the passes' code.
+    let code = match std::env::var("RCSPH_BENCH_CODE").as_deref() {
+        Ok("scalar") => Code::Scalar,
+        _ => Code::fastest(),
+    };
+    println!("elastic block: {n} particles ({edge}^3), eta 1.3, stress form {form}, passes {code:?}, {steps} timed steps after 2 warm-up steps");
     println!(
         "{:>7} {:>14} {:>16} {:>20} {:>11} {:>8}",
         "threads", "s/step", "particle-steps/s", "pair interactions/s", "neighbours", "scaling"
     );
-    for fresh in [false, true] {
+    // `RCSPH_BENCH_MODES` = `reused`, `fresh` or `both` (default): which of the two to run, so
+    // that a profile of one is not mixed with the other.
+    let modes = std::env::var("RCSPH_BENCH_MODES").unwrap_or_else(|_| "both".into());
+    let fresh_modes: &[bool] = match modes.as_str() {
+        "reused" => &[false],
+        "fresh" => &[true],
+        _ => &[false, true],
+    };
+    for &fresh in fresh_modes {
         println!(
             "{}",
             if fresh {
@@ -72,6 +88,7 @@ fn main() {
                 .unwrap();
             let (per_step, nbrs) = pool.install(|| {
                 let mut s = Solver::new(&set, sc.clone()).unwrap();
+                s.set_pass_code(code);
                 s.step();
                 s.step();
                 let t0 = Instant::now();

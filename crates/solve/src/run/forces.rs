@@ -109,6 +109,7 @@ impl Solver {
                 corrected,
                 volume,
                 &mut ws.pairs,
+                self.code,
             );
         }
 
@@ -254,7 +255,15 @@ impl Solver {
                 beta: self.scene.numerics.viscosity_beta,
                 artificial_stress: artificial.then_some((self.d.w_dx, model.artificial_stress_n)),
             };
-            passes::accelerations(&ws.pairs, &ws.count, &e, fm, &mut st.acc, &mut ws.visc);
+            passes::accelerations(
+                &ws.pairs,
+                &ws.count,
+                &e,
+                fm,
+                &mut st.acc,
+                &mut ws.visc,
+                self.code,
+            );
         }
 
         // Contact and gravity.

@@ -202,4 +202,6 @@ pub struct Solver {
     last: Totals,
     /// Ordered neighbour pairs summed over the steps of this session.
     pairs: u64,
+    /// The code of the neighbour passes.
+    code: passes::Code,
 }

@@ -180,7 +180,14 @@ impl Solver {
             ws: Workspace::default(),
             last: Totals::default(),
             pairs: 0,
+            code: passes::Code::fastest(),
         })
+    }
+
+    /// Which code evaluates the neighbour passes (the fastest this CPU runs unless set; the
+    /// results are the same bit for bit, `tests/lanes.rs`).
+    pub fn set_pass_code(&mut self, code: passes::Code) {
+        self.code = code;
     }
 
     /// Makes the next step search neighbours afresh (benchmarks time the search this way).

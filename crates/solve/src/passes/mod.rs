@@ -13,6 +13,13 @@
 //! moment matrix and corrects the velocity gradient, and pass 2 takes the stresses through the
 //! same correction (`equations::kernel_correction`). The switches are const generics, so a term
 //! that is off costs nothing in the loop.
+//!
+//! This module holds the scalar passes, the reference; `lanes` evaluates the same sums four
+//! particles at a time in AVX2 where the CPU has it, with the same results bit for bit
+//! ([`Code`]).
+
+#[cfg(target_arch = "x86_64")]
+mod lanes;
 
 use crate::equations::{
     artificial_stress, average_velocity, continuity, dot, kernel_correction, momentum, sub,
@@ -23,6 +30,34 @@ use crate::neighbours::Neighbours;
 use rayon::prelude::*;
 use rcsph_exchange::tensor::Sym6;
 use rcsph_exchange::Tag;
+
+/// Which code evaluates the passes. Both give the same results bit for bit; `Avx2` runs where
+/// the CPU has AVX2 (else, and with the corrected gradient, the scalar code runs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Code {
+    Scalar,
+    Avx2,
+}
+
+impl Code {
+    /// The fastest code this CPU runs.
+    pub fn fastest() -> Code {
+        #[cfg(target_arch = "x86_64")]
+        if lanes::available() {
+            return Code::Avx2;
+        }
+        Code::Scalar
+    }
+
+    /// Whether the lanes run: asked for and available.
+    fn lanes(self) -> bool {
+        #[cfg(target_arch = "x86_64")]
+        if self == Code::Avx2 {
+            return lanes::available();
+        }
+        false
+    }
+}
 
 /// Calls `f::<A, B, C>(args)` with the three runtime flags as const generics, so that each
 /// switch of a pass is compiled out where it is off.
@@ -134,6 +169,7 @@ fn pair(e: &Ext, pa: &[f64; 3], ha: f64, b: usize, with_w: bool) -> Option<Pair>
 /// Pass 1. `xsph = Some((psi, tags))` switches the average velocity on for rebar particles;
 /// `correct` the corrected gradient. The pairs inside the support go to `pairs` (their number to
 /// `out.count`) for pass 2.
+#[allow(clippy::too_many_arguments)]
 pub fn rates(
     nb: &Neighbours,
     e: &Ext,
@@ -142,9 +178,21 @@ pub fn rates(
     correct: bool,
     volume: bool,
     pairs: &mut Pairs,
+    code: Code,
 ) {
     pairs.prepare(out.count.len(), nb.stride());
     let (psi, tags) = xsph.unwrap_or((0.0, &[]));
+    #[cfg(target_arch = "x86_64")]
+    if code.lanes() && !correct {
+        match (xsph.is_some(), volume) {
+            (true, true) => lanes::rates::<true, true>(nb, e, out, psi, tags, pairs),
+            (true, false) => lanes::rates::<true, false>(nb, e, out, psi, tags, pairs),
+            (false, true) => lanes::rates::<false, true>(nb, e, out, psi, tags, pairs),
+            (false, false) => lanes::rates::<false, false>(nb, e, out, psi, tags, pairs),
+        }
+        return;
+    }
+    let _ = code;
     const_dispatch!(
         (xsph.is_some(), correct, volume),
         rates_impl(nb, e, out, psi, tags, pairs)
@@ -247,10 +295,31 @@ pub fn accelerations(
     m: ForceModel,
     acc: &mut [[f64; 3]],
     visc: &mut [[f64; 2]],
+    code: Code,
 ) {
     let corr = !e.pr2.is_empty();
     let volume = !e.irho.is_empty();
     let (w_dx, n) = m.artificial_stress.unwrap_or((1.0, 0.0));
+    #[cfg(target_arch = "x86_64")]
+    if code.lanes() && !corr {
+        let a = (pairs, count, e, m, w_dx, n, acc, visc);
+        match (m.artificial_stress.is_some(), volume) {
+            (true, true) => {
+                lanes::accelerations::<true, true>(a.0, a.1, a.2, a.3, a.4, a.5, a.6, a.7)
+            }
+            (true, false) => {
+                lanes::accelerations::<true, false>(a.0, a.1, a.2, a.3, a.4, a.5, a.6, a.7)
+            }
+            (false, true) => {
+                lanes::accelerations::<false, true>(a.0, a.1, a.2, a.3, a.4, a.5, a.6, a.7)
+            }
+            (false, false) => {
+                lanes::accelerations::<false, false>(a.0, a.1, a.2, a.3, a.4, a.5, a.6, a.7)
+            }
+        }
+        return;
+    }
+    let _ = code;
     const_dispatch!(
         (m.artificial_stress.is_some(), corr, volume),
         acc_impl(pairs, count, e, m, w_dx, n, acc, visc)
@@ -429,14 +498,14 @@ mod tests {
             count: &mut count,
             corr: &mut corr,
         };
-        rates(&nb, &e, out, None, false, volume, &mut pairs);
+        rates(&nb, &e, out, None, false, volume, &mut pairs, Code::Scalar);
         let (mut acc, mut visc) = (vec![[0.0; 3]; m], vec![[0.0; 2]; m]);
         let fm = ForceModel {
             alpha: 0.0,
             beta: 0.0,
             artificial_stress: None,
         };
-        accelerations(&pairs, &count, &e, fm, &mut acc, &mut visc);
+        accelerations(&pairs, &count, &e, fm, &mut acc, &mut visc, Code::Scalar);
         let a = (4 * n + 4) * n + ix;
         (lgrad[a], acc[a])
     }

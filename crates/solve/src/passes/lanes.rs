@@ -1,0 +1,600 @@
+//! The two neighbour passes in AVX2: four consecutive particles at a time, one per lane of a
+//! 256-bit register, each lane summing its own pairs in its own list order.
+//!
+//! Why lanes over particles: the scalar passes are bound neither by memory nor by the divider
+//! alone but by each pair's chain of dependent operations (a square root, two divisions, the
+//! kernel polynomial; docs/performance.md 2026-12-22), and four independent chains per
+//! instruction hide that latency without reordering any sum. Lanes over one particle's pairs
+//! would need a horizontal sum per pair to keep the list order.
+//!
+//! Every lane does the scalar code's operations in the scalar code's order (no fused
+//! multiply-add; both sides of a piecewise formula evaluated and the scalar's choice blended in,
+//! with the same comparison, NaN included), and a lane past the end of its list keeps its sums
+//! by a blend, not by adding zero (which would turn a sum of `-0.0` into `+0.0`). So the results
+//! are the scalar passes' bit for bit (`tests::lanes_match_the_scalar_passes_bit_for_bit`); the
+//! scalar code stays the reference, the fallback without AVX2 and the corrected gradient's path.
+//!
+//! Pass 1 first filters each lane's Verlet candidates to the pairs inside the support, as the
+//! scalar pass does and into the same [`Pairs`] slots, then evaluates the dense list.
+
+use super::{Ext, Pairs, Rates};
+use crate::equations::{dot, sub};
+use rayon::prelude::*;
+use rcsph_exchange::Tag;
+use std::arch::x86_64::*;
+use std::f64::consts::PI;
+
+type F = __m256d;
+const LANES: usize = 4;
+/// Blocks of four particles per rayon task at least.
+const MIN_BLOCKS: usize = 16;
+
+/// Whether this CPU runs the code of this module.
+pub fn available() -> bool {
+    is_x86_feature_detected!("avx2")
+}
+
+// Thin names for the intrinsics, so that the formulas below read like the scalar ones.
+#[inline]
+#[target_feature(enable = "avx2")]
+unsafe fn splat(x: f64) -> F {
+    _mm256_set1_pd(x)
+}
+#[inline]
+#[target_feature(enable = "avx2")]
+unsafe fn add(a: F, b: F) -> F {
+    _mm256_add_pd(a, b)
+}
+#[inline]
+#[target_feature(enable = "avx2")]
+unsafe fn sbt(a: F, b: F) -> F {
+    _mm256_sub_pd(a, b)
+}
+#[inline]
+#[target_feature(enable = "avx2")]
+unsafe fn mul(a: F, b: F) -> F {
+    _mm256_mul_pd(a, b)
+}
+#[inline]
+#[target_feature(enable = "avx2")]
+unsafe fn div(a: F, b: F) -> F {
+    _mm256_div_pd(a, b)
+}
+/// `a >= b` (false where either is NaN, as in the scalar `>=`).
+#[inline]
+#[target_feature(enable = "avx2")]
+unsafe fn ge(a: F, b: F) -> F {
+    _mm256_cmp_pd::<_CMP_GE_OQ>(a, b)
+}
+/// `a < b` (false where either is NaN).
+#[inline]
+#[target_feature(enable = "avx2")]
+unsafe fn lt(a: F, b: F) -> F {
+    _mm256_cmp_pd::<_CMP_LT_OQ>(a, b)
+}
+/// `a != b` (true where either is NaN, as in the scalar `!=`).
+#[inline]
+#[target_feature(enable = "avx2")]
+unsafe fn ne(a: F, b: F) -> F {
+    _mm256_cmp_pd::<_CMP_NEQ_UQ>(a, b)
+}
+/// Per lane, `yes` where `mask` is set, else `no`.
+#[inline]
+#[target_feature(enable = "avx2")]
+unsafe fn select(mask: F, yes: F, no: F) -> F {
+    _mm256_blendv_pd(no, yes, mask)
+}
+#[inline]
+#[target_feature(enable = "avx2")]
+unsafe fn to_array(a: F) -> [f64; 4] {
+    let mut out = [0.0; 4];
+    _mm256_storeu_pd(out.as_mut_ptr(), a);
+    out
+}
+#[inline]
+#[target_feature(enable = "avx2")]
+unsafe fn from_array(a: [f64; 4]) -> F {
+    _mm256_loadu_pd(a.as_ptr())
+}
+/// Component `k` of `N`-component rows `idx` of `data`. The indices are in bounds: the callers
+/// take them from the neighbour lists or the block's own particles.
+#[inline]
+#[target_feature(enable = "avx2")]
+unsafe fn gather<const N: usize>(data: &[[f64; N]], idx: &[usize; LANES], k: usize) -> F {
+    let p = data.as_ptr() as *const f64;
+    _mm256_set_pd(
+        *p.add(idx[3] * N + k),
+        *p.add(idx[2] * N + k),
+        *p.add(idx[1] * N + k),
+        *p.add(idx[0] * N + k),
+    )
+}
+#[inline]
+#[target_feature(enable = "avx2")]
+unsafe fn gather1(data: &[f64], idx: &[usize; LANES]) -> F {
+    let p = data.as_ptr();
+    _mm256_set_pd(
+        *p.add(idx[3]),
+        *p.add(idx[2]),
+        *p.add(idx[1]),
+        *p.add(idx[0]),
+    )
+}
+/// All-ones in the lanes whose list has an entry `k` (`k < count`).
+#[inline]
+#[target_feature(enable = "avx2")]
+unsafe fn active(count: &[usize; LANES], k: usize) -> F {
+    let c = _mm256_set_epi64x(
+        count[3] as i64,
+        count[2] as i64,
+        count[1] as i64,
+        count[0] as i64,
+    );
+    _mm256_castsi256_pd(_mm256_cmpgt_epi64(c, _mm256_set1_epi64x(k as i64)))
+}
+/// `acc + term` where `mask` is set; `MASKED = false` means every lane is active.
+#[inline]
+#[target_feature(enable = "avx2")]
+unsafe fn accumulate<const MASKED: bool>(acc: &mut F, term: F, mask: F) {
+    let sum = add(*acc, term);
+    *acc = if MASKED { select(mask, sum, *acc) } else { sum };
+}
+
+/// `kernel::grad_factor`, lane by lane.
+#[inline]
+#[target_feature(enable = "avx2")]
+unsafe fn grad_factor(r: F, h: F) -> F {
+    const A: f64 = 3.0 / (2.0 * PI);
+    let inv_h = div(splat(1.0), h);
+    let q = mul(r, inv_h);
+    let ih2 = mul(inv_h, inv_h);
+    let a = mul(mul(splat(A), ih2), ih2);
+    let inner = add(mul(splat(-2.0), q), mul(mul(splat(1.5), q), q));
+    let t = sbt(splat(2.0), q);
+    let outer = mul(mul(splat(-0.5), t), t);
+    let dwdq = select(lt(q, splat(1.0)), inner, outer);
+    select(ge(q, splat(2.0)), splat(0.0), div(mul(a, dwdq), r))
+}
+
+/// `kernel::w`, lane by lane.
+#[inline]
+#[target_feature(enable = "avx2")]
+unsafe fn kernel_w(r: F, h: F) -> F {
+    const A: f64 = 3.0 / (2.0 * PI);
+    let inv_h = div(splat(1.0), h);
+    let q = mul(r, inv_h);
+    let a = mul(mul(mul(splat(A), inv_h), inv_h), inv_h);
+    let poly = add(
+        sbt(splat(2.0 / 3.0), mul(q, q)),
+        mul(mul(mul(splat(0.5), q), q), q),
+    );
+    let inner = mul(a, poly);
+    let t = sbt(splat(2.0), q);
+    let outer = div(mul(mul(mul(a, t), t), t), splat(6.0));
+    select(
+        lt(q, splat(1.0)),
+        inner,
+        select(lt(q, splat(2.0)), outer, splat(0.0)),
+    )
+}
+
+#[inline]
+#[target_feature(enable = "avx2")]
+unsafe fn dot3(a: &[F; 3], b: &[F; 3]) -> F {
+    add(add(mul(a[0], b[0]), mul(a[1], b[1])), mul(a[2], b[2]))
+}
+
+/// `momentum::acceleration`, lane by lane.
+#[inline]
+#[target_feature(enable = "avx2")]
+unsafe fn acceleration(m_b: F, s: &[F; 6], pi: F, g: &[F; 3]) -> [F; 3] {
+    [
+        mul(
+            m_b,
+            add(
+                add(mul(sbt(s[0], pi), g[0]), mul(s[3], g[1])),
+                mul(s[5], g[2]),
+            ),
+        ),
+        mul(
+            m_b,
+            add(
+                add(mul(s[3], g[0]), mul(sbt(s[1], pi), g[1])),
+                mul(s[4], g[2]),
+            ),
+        ),
+        mul(
+            m_b,
+            add(
+                add(mul(s[5], g[0]), mul(s[4], g[1])),
+                mul(sbt(s[2], pi), g[2]),
+            ),
+        ),
+    ]
+}
+
+/// `[e(0), e(1), .., e(N-1)]` without a closure: a closure does not carry the enclosing
+/// function's `target_feature`, so intrinsics called in one would not be inlined.
+macro_rules! each {
+    ($n:literal, $k:ident => $e:expr) => {{
+        let mut out = [splat(0.0); $n];
+        for $k in 0..$n {
+            out[$k] = $e;
+        }
+        out
+    }};
+}
+
+/// The block's own particles: `first .. first + m`, the missing lanes of the last block
+/// standing in with the first particle (their results are never written).
+fn own(first: usize, m: usize) -> [usize; LANES] {
+    std::array::from_fn(|l| if l < m { first + l } else { first })
+}
+
+/// Pass 1 (`super::rates_impl` without the gradient correction).
+pub fn rates<const XSPH: bool, const VOL: bool>(
+    nb: &crate::neighbours::Neighbours,
+    e: &Ext,
+    out: Rates,
+    psi: f64,
+    tags: &[Tag],
+    pairs: &mut Pairs,
+) {
+    assert!(available());
+    let stride = pairs.stride;
+    out.drho
+        .par_chunks_mut(LANES)
+        .zip(out.lgrad.par_chunks_mut(LANES))
+        .zip(out.xsph.par_chunks_mut(LANES))
+        .zip(out.count.par_chunks_mut(LANES))
+        .zip(pairs.j.par_chunks_mut(LANES * stride))
+        .zip(pairs.f.par_chunks_mut(LANES * stride))
+        .enumerate()
+        .with_min_len(MIN_BLOCKS)
+        .for_each(|(b, (((((drho, l), xs), count), pj), pf))| {
+            let first = b * LANES;
+            // Filter each lane's candidates to the pairs inside the support, in list order
+            // (the scalar pass keeps a pair unless `r2 >= support^2`, so NaN stays in).
+            let m = drho.len();
+            let mut n = [0usize; LANES];
+            for lane in 0..m {
+                let i = first + lane;
+                let (pi, hi) = (e.pos[i], e.h[i]);
+                let slots = &mut pj[lane * stride..(lane + 1) * stride];
+                let mut k = 0;
+                for &j in nb.of(i) {
+                    let x = sub(&pi, &e.pos[j as usize]);
+                    let r2 = dot(&x, &x);
+                    let support = hi + e.h[j as usize];
+                    slots[k] = j;
+                    #[allow(clippy::neg_cmp_op_on_partial_ord)]
+                    let inside = !(r2 >= support * support);
+                    k += inside as usize;
+                }
+                n[lane] = k;
+                count[lane] = k as u32;
+            }
+            let smooth: [bool; LANES] =
+                std::array::from_fn(|l| XSPH && l < m && tags[first + l].is_rebar());
+            // SAFETY: `available()` was checked above.
+            let sums = unsafe {
+                rates_block::<VOL>(e, first, m, &n, pj, pf, stride, smooth.iter().any(|&s| s))
+            };
+            for lane in 0..m {
+                let i = first + lane;
+                let [d, lg @ .., s0, s1, s2] = sums[lane];
+                if VOL {
+                    drho[lane] = e.rho[i] * d;
+                    l[lane] = lg;
+                } else {
+                    let inv_rho = 1.0 / e.rho[i];
+                    drho[lane] = d;
+                    l[lane] = lg.map(|x| x * inv_rho);
+                }
+                xs[lane] = if smooth[lane] {
+                    [psi * s0, psi * s1, psi * s2]
+                } else {
+                    [0.0; 3]
+                };
+            }
+        });
+}
+
+/// Pass 1's sums of one block, per lane `[drho sum, L (9), average-velocity sum (3)]`, and the
+/// kernel-gradient factors of its pairs into `pf`.
+#[target_feature(enable = "avx2")]
+#[allow(clippy::too_many_arguments)]
+unsafe fn rates_block<const VOL: bool>(
+    e: &Ext,
+    first: usize,
+    m: usize,
+    n: &[usize; LANES],
+    pj: &[u32],
+    pf: &mut [f64],
+    stride: usize,
+    smooth: bool,
+) -> [[f64; 13]; LANES] {
+    let me = own(first, m);
+    let pi = each!(3, k => gather(e.pos, &me, k));
+    let vi = each!(3, k => gather(e.vel, &me, k));
+    let hi = gather1(e.h, &me);
+    let mut acc = [splat(0.0); 13];
+    // Every lane is active below the shortest list (a short last block has none such).
+    let full = if m == LANES {
+        n.iter().copied().min().unwrap_or(0)
+    } else {
+        0
+    };
+    let longest = n.iter().copied().max().unwrap_or(0);
+    for k in 0..longest {
+        let mask = active(n, k);
+        let j: [usize; LANES] = std::array::from_fn(|l| {
+            if k < n[l] {
+                pj[l * stride + k] as usize
+            } else {
+                me[l]
+            }
+        });
+        let f = if k < full {
+            rates_pair::<VOL, false>(e, &pi, &vi, hi, &j, mask, smooth, &mut acc)
+        } else {
+            rates_pair::<VOL, true>(e, &pi, &vi, hi, &j, mask, smooth, &mut acc)
+        };
+        let f = to_array(f);
+        for l in 0..m {
+            if k < n[l] {
+                pf[l * stride + k] = f[l];
+            }
+        }
+    }
+    transpose(&acc)
+}
+
+/// Per lane, the sums of `acc` in order.
+#[inline]
+#[target_feature(enable = "avx2")]
+unsafe fn transpose<const Q: usize>(acc: &[F; Q]) -> [[f64; Q]; LANES] {
+    let mut out = [[0.0; Q]; LANES];
+    for q in 0..Q {
+        let a = to_array(acc[q]);
+        for l in 0..LANES {
+            out[l][q] = a[l];
+        }
+    }
+    out
+}
+
+/// One pair per lane of pass 1: adds to `acc` and returns the gradient factor `f`.
+#[inline]
+#[target_feature(enable = "avx2")]
+#[allow(clippy::too_many_arguments)]
+unsafe fn rates_pair<const VOL: bool, const MASKED: bool>(
+    e: &Ext,
+    pi: &[F; 3],
+    vi: &[F; 3],
+    hi: F,
+    j: &[usize; LANES],
+    mask: F,
+    smooth: bool,
+    acc: &mut [F; 13],
+) -> F {
+    let x = each!(3, k => sbt(pi[k], gather(e.pos, j, k)));
+    let r2 = dot3(&x, &x);
+    let support = add(hi, gather1(e.h, j));
+    let r = _mm256_sqrt_pd(r2);
+    let h_ab = mul(splat(0.5), support);
+    let f = grad_factor(r, h_ab);
+    let grad = each!(3, k => mul(f, x[k]));
+    let v = each!(3, k => sbt(vi[k], gather(e.vel, j, k)));
+    let vol = gather1(e.vol, j);
+    let weight = if VOL { vol } else { gather1(e.mass, j) };
+    accumulate::<MASKED>(&mut acc[0], mul(weight, dot3(&v, &grad)), mask);
+    let neg = _mm256_xor_pd(weight, splat(-0.0));
+    for r in 0..3 {
+        let dv = mul(neg, v[r]);
+        for c in 0..3 {
+            accumulate::<MASKED>(&mut acc[1 + 3 * r + c], mul(dv, grad[c]), mask);
+        }
+    }
+    if smooth {
+        let w = kernel_w(r, h_ab);
+        let fw = mul(_mm256_xor_pd(vol, splat(-0.0)), w);
+        for k in 0..3 {
+            accumulate::<MASKED>(&mut acc[10 + k], mul(fw, v[k]), mask);
+        }
+    }
+    f
+}
+
+/// Pass 2 (`super::acc_impl` without the gradient correction). `n_exp` is the artificial
+/// stress's exponent, `w_dx` its `W(dx)`.
+#[allow(clippy::too_many_arguments)]
+pub fn accelerations<const AS: bool, const VOL: bool>(
+    pairs: &Pairs,
+    count: &[u32],
+    e: &Ext,
+    m: super::ForceModel,
+    w_dx: f64,
+    n_exp: f64,
+    acc: &mut [[f64; 3]],
+    visc: &mut [[f64; 2]],
+) {
+    assert!(available());
+    let stride = pairs.stride;
+    acc.par_chunks_mut(LANES)
+        .zip(visc.par_chunks_mut(LANES))
+        .enumerate()
+        .with_min_len(MIN_BLOCKS)
+        .for_each(|(b, (a_out, p_out))| {
+            let first = b * LANES;
+            let lanes = a_out.len();
+            let n: [usize; LANES] = std::array::from_fn(|l| {
+                if l < lanes {
+                    count[first + l] as usize
+                } else {
+                    0
+                }
+            });
+            // SAFETY: `available()` was checked above.
+            let sums =
+                unsafe { acc_block::<AS, VOL>(pairs, stride, e, m, w_dx, n_exp, first, lanes, &n) };
+            for l in 0..lanes {
+                let i = first + l;
+                let [a0, a1, a2, power, r0, r1, r2] = sums[l];
+                a_out[l] = [a0, a1, a2];
+                let p_r = if AS {
+                    e.mass[i] * dot(&e.vel[i], &[r0, r1, r2])
+                } else {
+                    0.0
+                };
+                p_out[l] = [0.5 * e.mass[i] * power, p_r];
+            }
+        });
+}
+
+/// The per-lane data of a block's own particles in pass 2.
+struct Own {
+    pos: [F; 3],
+    vel: [F; 3],
+    h: F,
+    sfac: [F; 6],
+    c: F,
+    rho: F,
+    irho: F,
+    rs: [F; 6],
+}
+
+/// Pass 2's sums of one block, per lane `[acceleration (3), viscous power sum, artificial-stress
+/// acceleration (3)]`.
+#[target_feature(enable = "avx2")]
+#[allow(clippy::too_many_arguments)]
+unsafe fn acc_block<const AS: bool, const VOL: bool>(
+    pairs: &Pairs,
+    stride: usize,
+    e: &Ext,
+    m: super::ForceModel,
+    w_dx: f64,
+    n_exp: f64,
+    first: usize,
+    lanes: usize,
+    n: &[usize; LANES],
+) -> [[f64; 7]; LANES] {
+    let me = own(first, lanes);
+    let o = Own {
+        pos: each!(3, k => gather(e.pos, &me, k)),
+        vel: each!(3, k => gather(e.vel, &me, k)),
+        h: gather1(e.h, &me),
+        sfac: each!(6, k => gather(e.sfac, &me, k)),
+        c: gather1(e.c, &me),
+        rho: gather1(e.rho, &me),
+        irho: if VOL {
+            gather1(e.irho, &me)
+        } else {
+            splat(1.0)
+        },
+        rs: if AS {
+            each!(6, k => gather(e.rs, &me, k))
+        } else {
+            [splat(0.0); 6]
+        },
+    };
+    let mut acc = [splat(0.0); 7];
+    let full = if lanes == LANES {
+        n.iter().copied().min().unwrap_or(0)
+    } else {
+        0
+    };
+    let longest = n.iter().copied().max().unwrap_or(0);
+    for k in 0..longest {
+        let mask = active(n, k);
+        let mut j = me;
+        let mut f = [0.0; LANES];
+        for l in 0..LANES {
+            if k < n[l] {
+                let slot = (first + l) * stride + k;
+                j[l] = pairs.j[slot] as usize;
+                f[l] = pairs.f[slot];
+            }
+        }
+        let f = from_array(f);
+        if k < full {
+            acc_pair::<AS, VOL, false>(e, &o, &m, w_dx, n_exp, &j, f, mask, &mut acc);
+        } else {
+            acc_pair::<AS, VOL, true>(e, &o, &m, w_dx, n_exp, &j, f, mask, &mut acc);
+        }
+    }
+    transpose(&acc)
+}
+
+/// One pair per lane of pass 2, added to `acc`.
+#[inline]
+#[target_feature(enable = "avx2")]
+#[allow(clippy::too_many_arguments)]
+unsafe fn acc_pair<const AS: bool, const VOL: bool, const MASKED: bool>(
+    e: &Ext,
+    o: &Own,
+    m: &super::ForceModel,
+    w_dx: f64,
+    n_exp: f64,
+    j: &[usize; LANES],
+    f: F,
+    mask: F,
+    acc: &mut [F; 7],
+) {
+    let x = each!(3, k => sbt(o.pos[k], gather(e.pos, j, k)));
+    let r2 = dot3(&x, &x);
+    let h_ab = mul(splat(0.5), add(o.h, gather1(e.h, j)));
+    let grad = each!(3, k => mul(f, x[k]));
+    let mj = gather1(e.mass, j);
+    let mut r = [splat(0.0); 6];
+    if AS {
+        let w = kernel_w(_mm256_sqrt_pd(r2), h_ab);
+        let ratio = div(w, splat(w_dx));
+        let fac = if n_exp == 4.0 {
+            let f2 = mul(ratio, ratio);
+            mul(f2, f2)
+        } else {
+            from_array(to_array(ratio).map(|x| x.powf(n_exp)))
+        };
+        for k in 0..6 {
+            r[k] = mul(fac, add(o.rs[k], gather(e.rs, j, k)));
+        }
+        let dr = acceleration(mj, &r, splat(0.0), &grad);
+        for k in 0..3 {
+            accumulate::<MASKED>(&mut acc[4 + k], dr[k], mask);
+        }
+    }
+    let v = each!(3, k => sbt(o.vel[k], gather(e.vel, j, k)));
+    let vx = dot3(&v, &x);
+    // `viscosity::pi`: zero for separating pairs.
+    let c_ab = mul(splat(0.5), add(o.c, gather1(e.c, j)));
+    let rho_ab = mul(splat(0.5), add(o.rho, gather1(e.rho, j)));
+    let mu = div(mul(h_ab, vx), add(r2, mul(mul(splat(0.01), h_ab), h_ab)));
+    let p = div(
+        add(
+            mul(mul(splat(-m.alpha), c_ab), mu),
+            mul(mul(splat(m.beta), mu), mu),
+        ),
+        rho_ab,
+    );
+    let p = select(ge(vx, splat(0.0)), splat(0.0), p);
+    let mut s = [splat(0.0); 6];
+    let irho_j = if VOL { gather1(e.irho, j) } else { splat(1.0) };
+    for k in 0..6 {
+        let sj = gather(e.sfac, j, k);
+        s[k] = if VOL {
+            add(mul(irho_j, o.sfac[k]), mul(o.irho, sj))
+        } else {
+            add(o.sfac[k], sj)
+        };
+        if AS {
+            s[k] = add(s[k], r[k]);
+        }
+    }
+    let da = acceleration(mj, &s, p, &grad);
+    for k in 0..3 {
+        accumulate::<MASKED>(&mut acc[k], da[k], mask);
+    }
+    let power = add(acc[3], mul(mul(mj, p), dot3(&v, &grad)));
+    acc[3] = select(_mm256_and_pd(mask, ne(p, splat(0.0))), power, acc[3]);
+}
