@@ -109,6 +109,29 @@ unsafe fn gather<const N: usize>(data: &[[f64; N]], idx: &[usize; LANES], k: usi
         *p.add(idx[0] * N + k),
     )
 }
+/// All `N` components of rows `idx` of `data`, one vector each: two neighbouring components
+/// come from one 128-bit load per lane and an unpack, fewer instructions than four scalar loads
+/// each (the passes are bound by instruction count once in lanes).
+#[inline]
+#[target_feature(enable = "avx2")]
+unsafe fn rows<const N: usize>(data: &[[f64; N]], idx: &[usize; LANES]) -> [F; N] {
+    let p = data.as_ptr() as *const f64;
+    let mut out = [splat(0.0); N];
+    let mut k = 0;
+    while k + 1 < N {
+        let half = |l: usize| _mm_loadu_pd(p.add(idx[l] * N + k));
+        // [lane 0: k, k+1 | lane 2: k, k+1] and [lane 1 | lane 3].
+        let a = _mm256_insertf128_pd::<1>(_mm256_castpd128_pd256(half(0)), half(2));
+        let b = _mm256_insertf128_pd::<1>(_mm256_castpd128_pd256(half(1)), half(3));
+        out[k] = _mm256_unpacklo_pd(a, b);
+        out[k + 1] = _mm256_unpackhi_pd(a, b);
+        k += 2;
+    }
+    if k < N {
+        out[k] = gather(data, idx, k);
+    }
+    out
+}
 #[inline]
 #[target_feature(enable = "avx2")]
 unsafe fn gather1(data: &[f64], idx: &[usize; LANES]) -> F {
@@ -140,12 +163,24 @@ unsafe fn accumulate<const MASKED: bool>(acc: &mut F, term: F, mask: F) {
     *acc = if MASKED { select(mask, sum, *acc) } else { sum };
 }
 
-/// `kernel::grad_factor`, lane by lane.
+/// `1 / h_ab` with `h_ab = (h_a + h_b) / 2`: where the four pairs' smoothing lengths are equal
+/// (most pairs of most scenes) that is `1 / h_a` exactly, computed once per block, and the
+/// division leaves the pair's chain.
 #[inline]
 #[target_feature(enable = "avx2")]
-unsafe fn grad_factor(r: F, h: F) -> F {
+unsafe fn inv_h_ab(ha: F, inv_ha: F, hb: F, h_ab: F) -> F {
+    if _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_EQ_OQ>(ha, hb)) == 0xF {
+        inv_ha
+    } else {
+        div(splat(1.0), h_ab)
+    }
+}
+
+/// `kernel::grad_factor`, lane by lane, from `1 / h` (the scalar code's first step).
+#[inline]
+#[target_feature(enable = "avx2")]
+unsafe fn grad_factor(r: F, inv_h: F) -> F {
     const A: f64 = 3.0 / (2.0 * PI);
-    let inv_h = div(splat(1.0), h);
     let q = mul(r, inv_h);
     let ih2 = mul(inv_h, inv_h);
     let a = mul(mul(splat(A), ih2), ih2);
@@ -156,12 +191,11 @@ unsafe fn grad_factor(r: F, h: F) -> F {
     select(ge(q, splat(2.0)), splat(0.0), div(mul(a, dwdq), r))
 }
 
-/// `kernel::w`, lane by lane.
+/// `kernel::w`, lane by lane, from `1 / h`.
 #[inline]
 #[target_feature(enable = "avx2")]
-unsafe fn kernel_w(r: F, h: F) -> F {
+unsafe fn kernel_w(r: F, inv_h: F) -> F {
     const A: f64 = 3.0 / (2.0 * PI);
-    let inv_h = div(splat(1.0), h);
     let q = mul(r, inv_h);
     let a = mul(mul(mul(splat(A), inv_h), inv_h), inv_h);
     let poly = add(
@@ -318,6 +352,7 @@ unsafe fn rates_block<const VOL: bool>(
     let pi = each!(3, k => gather(e.pos, &me, k));
     let vi = each!(3, k => gather(e.vel, &me, k));
     let hi = gather1(e.h, &me);
+    let inv_hi = div(splat(1.0), hi);
     let mut acc = [splat(0.0); 13];
     // Every lane is active below the shortest list (a short last block has none such).
     let full = if m == LANES {
@@ -326,7 +361,17 @@ unsafe fn rates_block<const VOL: bool>(
         0
     };
     let longest = n.iter().copied().max().unwrap_or(0);
-    for k in 0..longest {
+    let all = splat(f64::from_bits(u64::MAX));
+    // Below `full`, no lane test and no bounds test per lane: `k < n[l] <= stride`.
+    for k in 0..full {
+        let j: [usize; LANES] = std::array::from_fn(|l| *pj.get_unchecked(l * stride + k) as usize);
+        let f = rates_pair::<VOL, false>(e, &pi, &vi, [hi, inv_hi], &j, all, smooth, &mut acc);
+        let f = to_array(f);
+        for l in 0..LANES {
+            *pf.get_unchecked_mut(l * stride + k) = f[l];
+        }
+    }
+    for k in full..longest {
         let mask = active(n, k);
         let j: [usize; LANES] = std::array::from_fn(|l| {
             if k < n[l] {
@@ -335,11 +380,7 @@ unsafe fn rates_block<const VOL: bool>(
                 me[l]
             }
         });
-        let f = if k < full {
-            rates_pair::<VOL, false>(e, &pi, &vi, hi, &j, mask, smooth, &mut acc)
-        } else {
-            rates_pair::<VOL, true>(e, &pi, &vi, hi, &j, mask, smooth, &mut acc)
-        };
+        let f = rates_pair::<VOL, true>(e, &pi, &vi, [hi, inv_hi], &j, mask, smooth, &mut acc);
         let f = to_array(f);
         for l in 0..m {
             if k < n[l] {
@@ -372,20 +413,23 @@ unsafe fn rates_pair<const VOL: bool, const MASKED: bool>(
     e: &Ext,
     pi: &[F; 3],
     vi: &[F; 3],
-    hi: F,
+    [hi, inv_hi]: [F; 2],
     j: &[usize; LANES],
     mask: F,
     smooth: bool,
     acc: &mut [F; 13],
 ) -> F {
-    let x = each!(3, k => sbt(pi[k], gather(e.pos, j, k)));
+    let pj = rows(e.pos, j);
+    let x = each!(3, k => sbt(pi[k], pj[k]));
     let r2 = dot3(&x, &x);
-    let support = add(hi, gather1(e.h, j));
+    let hj = gather1(e.h, j);
     let r = _mm256_sqrt_pd(r2);
-    let h_ab = mul(splat(0.5), support);
-    let f = grad_factor(r, h_ab);
+    let h_ab = mul(splat(0.5), add(hi, hj));
+    let inv_h = inv_h_ab(hi, inv_hi, hj, h_ab);
+    let f = grad_factor(r, inv_h);
     let grad = each!(3, k => mul(f, x[k]));
-    let v = each!(3, k => sbt(vi[k], gather(e.vel, j, k)));
+    let vj = rows(e.vel, j);
+    let v = each!(3, k => sbt(vi[k], vj[k]));
     let vol = gather1(e.vol, j);
     let weight = if VOL { vol } else { gather1(e.mass, j) };
     accumulate::<MASKED>(&mut acc[0], mul(weight, dot3(&v, &grad)), mask);
@@ -397,7 +441,7 @@ unsafe fn rates_pair<const VOL: bool, const MASKED: bool>(
         }
     }
     if smooth {
-        let w = kernel_w(r, h_ab);
+        let w = kernel_w(r, inv_h);
         let fw = mul(_mm256_xor_pd(vol, splat(-0.0)), w);
         for k in 0..3 {
             accumulate::<MASKED>(&mut acc[10 + k], mul(fw, v[k]), mask);
@@ -457,6 +501,7 @@ struct Own {
     pos: [F; 3],
     vel: [F; 3],
     h: F,
+    inv_h: F,
     sfac: [F; 6],
     c: F,
     rho: F,
@@ -484,6 +529,7 @@ unsafe fn acc_block<const AS: bool, const VOL: bool>(
         pos: each!(3, k => gather(e.pos, &me, k)),
         vel: each!(3, k => gather(e.vel, &me, k)),
         h: gather1(e.h, &me),
+        inv_h: div(splat(1.0), gather1(e.h, &me)),
         sfac: each!(6, k => gather(e.sfac, &me, k)),
         c: gather1(e.c, &me),
         rho: gather1(e.rho, &me),
@@ -505,23 +551,32 @@ unsafe fn acc_block<const AS: bool, const VOL: bool>(
         0
     };
     let longest = n.iter().copied().max().unwrap_or(0);
-    for k in 0..longest {
+    let all = splat(f64::from_bits(u64::MAX));
+    let base: [usize; LANES] = std::array::from_fn(|l| (first + l) * stride);
+    // SAFETY (both loops): pass 1 wrote `count[i] <= stride` pairs from `i * stride`.
+    for k in 0..full {
+        let j: [usize; LANES] =
+            std::array::from_fn(|l| *pairs.j.get_unchecked(base[l] + k) as usize);
+        let f = _mm256_set_pd(
+            *pairs.f.get_unchecked(base[3] + k),
+            *pairs.f.get_unchecked(base[2] + k),
+            *pairs.f.get_unchecked(base[1] + k),
+            *pairs.f.get_unchecked(base[0] + k),
+        );
+        acc_pair::<AS, VOL, false>(e, &o, &m, w_dx, n_exp, &j, f, all, &mut acc);
+    }
+    for k in full..longest {
         let mask = active(n, k);
         let mut j = me;
         let mut f = [0.0; LANES];
         for l in 0..LANES {
             if k < n[l] {
-                let slot = (first + l) * stride + k;
-                j[l] = pairs.j[slot] as usize;
-                f[l] = pairs.f[slot];
+                j[l] = *pairs.j.get_unchecked(base[l] + k) as usize;
+                f[l] = *pairs.f.get_unchecked(base[l] + k);
             }
         }
         let f = from_array(f);
-        if k < full {
-            acc_pair::<AS, VOL, false>(e, &o, &m, w_dx, n_exp, &j, f, mask, &mut acc);
-        } else {
-            acc_pair::<AS, VOL, true>(e, &o, &m, w_dx, n_exp, &j, f, mask, &mut acc);
-        }
+        acc_pair::<AS, VOL, true>(e, &o, &m, w_dx, n_exp, &j, f, mask, &mut acc);
     }
     transpose(&acc)
 }
@@ -541,14 +596,16 @@ unsafe fn acc_pair<const AS: bool, const VOL: bool, const MASKED: bool>(
     mask: F,
     acc: &mut [F; 7],
 ) {
-    let x = each!(3, k => sbt(o.pos[k], gather(e.pos, j, k)));
+    let pj = rows(e.pos, j);
+    let x = each!(3, k => sbt(o.pos[k], pj[k]));
     let r2 = dot3(&x, &x);
-    let h_ab = mul(splat(0.5), add(o.h, gather1(e.h, j)));
+    let hj = gather1(e.h, j);
+    let h_ab = mul(splat(0.5), add(o.h, hj));
     let grad = each!(3, k => mul(f, x[k]));
     let mj = gather1(e.mass, j);
     let mut r = [splat(0.0); 6];
     if AS {
-        let w = kernel_w(_mm256_sqrt_pd(r2), h_ab);
+        let w = kernel_w(_mm256_sqrt_pd(r2), inv_h_ab(o.h, o.inv_h, hj, h_ab));
         let ratio = div(w, splat(w_dx));
         let fac = if n_exp == 4.0 {
             let f2 = mul(ratio, ratio);
@@ -556,15 +613,17 @@ unsafe fn acc_pair<const AS: bool, const VOL: bool, const MASKED: bool>(
         } else {
             from_array(to_array(ratio).map(|x| x.powf(n_exp)))
         };
+        let rj = rows(e.rs, j);
         for k in 0..6 {
-            r[k] = mul(fac, add(o.rs[k], gather(e.rs, j, k)));
+            r[k] = mul(fac, add(o.rs[k], rj[k]));
         }
         let dr = acceleration(mj, &r, splat(0.0), &grad);
         for k in 0..3 {
             accumulate::<MASKED>(&mut acc[4 + k], dr[k], mask);
         }
     }
-    let v = each!(3, k => sbt(o.vel[k], gather(e.vel, j, k)));
+    let vj = rows(e.vel, j);
+    let v = each!(3, k => sbt(o.vel[k], vj[k]));
     let vx = dot3(&v, &x);
     // `viscosity::pi`: zero for separating pairs.
     let c_ab = mul(splat(0.5), add(o.c, gather1(e.c, j)));
@@ -580,8 +639,9 @@ unsafe fn acc_pair<const AS: bool, const VOL: bool, const MASKED: bool>(
     let p = select(ge(vx, splat(0.0)), splat(0.0), p);
     let mut s = [splat(0.0); 6];
     let irho_j = if VOL { gather1(e.irho, j) } else { splat(1.0) };
+    let sfac_j = rows(e.sfac, j);
     for k in 0..6 {
-        let sj = gather(e.sfac, j, k);
+        let sj = sfac_j[k];
         s[k] = if VOL {
             add(mul(irho_j, o.sfac[k]), mul(o.irho, sj))
         } else {
