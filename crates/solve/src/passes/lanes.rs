@@ -1,17 +1,16 @@
 //! The two neighbour passes in AVX2: four consecutive particles at a time, one per lane of a
 //! 256-bit register, each lane summing its own pairs in its own list order.
 //!
-//! Why lanes over particles: the scalar passes are bound neither by memory nor by the divider
-//! alone but by each pair's chain of dependent operations (a square root, two divisions, the
-//! kernel polynomial; docs/performance.md 2026-12-22), and four independent chains per
-//! instruction hide that latency without reordering any sum. Lanes over one particle's pairs
-//! would need a horizontal sum per pair to keep the list order.
+//! Why lanes over particles: the scalar passes are bound by scalar arithmetic, not by memory
+//! (docs/performance.md, 2026-12-22 11:46), and four lanes do four pairs' arithmetic per
+//! instruction without reordering any sum. Lanes over one particle's pairs would need a
+//! horizontal sum per pair to keep the list order.
 //!
 //! Every lane does the scalar code's operations in the scalar code's order (no fused
 //! multiply-add; both sides of a piecewise formula evaluated and the scalar's choice blended in,
 //! with the same comparison, NaN included), and a lane past the end of its list keeps its sums
 //! by a blend, not by adding zero (which would turn a sum of `-0.0` into `+0.0`). So the results
-//! are the scalar passes' bit for bit (`tests::lanes_match_the_scalar_passes_bit_for_bit`); the
+//! are the scalar passes' bit for bit (`crates/solve/tests/lanes.rs`); the
 //! scalar code stays the reference, the fallback without AVX2 and the corrected gradient's path.
 //!
 //! Pass 1 first filters each lane's Verlet candidates to the pairs inside the support, as the
