@@ -1,5 +1,5 @@
 //! `rcsph-solve PARTICLES.bin -o RUNDIR [--set key=value]... [--end-time T] [--threads N]
-//! [--restart CHECKPOINT]`, and `rcsph-solve material-point PATH.toml`.
+//! [--restart CHECKPOINT] [--scalar]`, and `rcsph-solve material-point PATH.toml`.
 //!
 //! Exit status: 0 done, 1 cannot write output, 2 bad input, 3 unstable run, 130 interrupted
 //! (a checkpoint was written).
@@ -39,6 +39,10 @@ struct Cli {
     /// No progress output.
     #[arg(long, short)]
     quiet: bool,
+    /// Evaluate the neighbour passes with the scalar code even where the CPU has AVX2: the
+    /// results are the same bit for bit, so this is for timing the two.
+    #[arg(long)]
+    scalar: bool,
 }
 
 #[derive(Subcommand)]
@@ -61,6 +65,7 @@ fn main() {
         end_time: cli.end_time,
         overrides: cli.set,
         quiet: cli.quiet,
+        scalar: cli.scalar,
     };
     let result = match &cli.restart {
         Some(ckpt) => {

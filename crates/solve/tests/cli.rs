@@ -1,5 +1,5 @@
-//! The command line: bad input exits 2 with a message, restart and thread count give bit-identical
-//! results, the instability guard exits 3 and leaves a checkpoint that restarts, and SIGTERM
+//! The command line: bad input exits 2 with a message, restart, thread count and `--scalar`
+//! (the scalar neighbour passes instead of the AVX2 ones) give bit-identical results, the instability guard exits 3 and leaves a checkpoint that restarts, and SIGTERM
 //! writes a checkpoint and exits cleanly.
 
 mod common;
@@ -169,13 +169,32 @@ fn restart_and_thread_count_are_bit_identical() {
     assert!(o.status.success(), "{}", stderr(&o));
     let o = solve(&[s(&set), "-o", s(&c), "--end-time", t, "--threads", "2"]);
     assert!(o.status.success(), "{}", stderr(&o));
+    // The scalar passes (the AVX2 ones run by default where the CPU has them).
+    let d = dir.path().join("d");
+    let o = solve(&[
+        s(&set),
+        "-o",
+        s(&d),
+        "--end-time",
+        t,
+        "--threads",
+        "2",
+        "--scalar",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
 
     let hist = |r: &Path| std::fs::read_to_string(r.join(rundir::HISTORY)).unwrap();
     let ha = hist(&a);
     assert!(ha.lines().count() > 20, "a history row every step");
     assert_eq!(ha, hist(&b), "restarted history differs");
     assert_eq!(ha, hist(&c), "2-thread history differs");
+    assert_eq!(ha, hist(&d), "scalar-pass history differs");
     let fa = std::fs::read(last_checkpoint(&a)).unwrap();
+    assert_eq!(
+        fa,
+        std::fs::read(last_checkpoint(&d)).unwrap(),
+        "scalar-pass final state differs"
+    );
     assert_eq!(
         fa,
         std::fs::read(last_checkpoint(&b)).unwrap(),

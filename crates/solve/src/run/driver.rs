@@ -189,6 +189,9 @@ pub fn run_particles(set: &ParticleSet, run: &Path, opts: &Options) -> Result<Su
     let (pool, n) = pool(opts.threads)?;
     pool.install(|| {
         let mut s = Solver::new(set, scene)?;
+        if opts.scalar {
+            s.set_pass_code(passes::Code::Scalar);
+        }
         s.run(run, true, opts.quiet, n)
     })
 }
@@ -200,6 +203,9 @@ pub fn run_restart(ckpt: &Path, run: &Path, opts: &Options) -> Result<Summary, R
     let (pool, n) = pool(opts.threads)?;
     pool.install(|| {
         let mut s = Solver::from_checkpoint(ck, scene)?;
+        if opts.scalar {
+            s.set_pass_code(passes::Code::Scalar);
+        }
         s.run(run, false, opts.quiet, n)
     })
 }

@@ -113,6 +113,8 @@ pub struct Options {
     pub overrides: Vec<String>,
     /// No progress output.
     pub quiet: bool,
+    /// The scalar neighbour passes even where the CPU has AVX2 (`--scalar`).
+    pub scalar: bool,
 }
 
 /// Quantities that follow from the scene and the state, rebuilt after a restart.
