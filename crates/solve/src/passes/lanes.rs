@@ -246,8 +246,9 @@ unsafe fn acceleration(m_b: F, s: &[F; 6], pi: F, g: &[F; 3]) -> [F; 3] {
     ]
 }
 
-/// `[e(0), e(1), .., e(N-1)]` without a closure: a closure does not carry the enclosing
-/// function's `target_feature`, so intrinsics called in one would not be inlined.
+/// `[e(0), e(1), .., e(N-1)]` as a plain loop. Written so that no intrinsic sits in a closure
+/// outside the `target_feature` function; with rustc 1.95 `std::array::from_fn` compiled to the
+/// same speed (bench, 2026-12-22 17:1x), so this is caution, not a measured need.
 macro_rules! each {
     ($n:literal, $k:ident => $e:expr) => {{
         let mut out = [splat(0.0); $n];

@@ -76,6 +76,19 @@ macro_rules! const_dispatch {
     };
 }
 
+/// Calls `f::<A, B>(args)` with two runtime flags as const generics (the lanes' switches).
+#[cfg(target_arch = "x86_64")]
+macro_rules! const_dispatch2 {
+    (($a:expr, $b:expr), $($f:ident)::+($($arg:expr),*)) => {
+        match ($a, $b) {
+            (true, true) => $($f)::+::<true, true>($($arg),*),
+            (true, false) => $($f)::+::<true, false>($($arg),*),
+            (false, true) => $($f)::+::<false, true>($($arg),*),
+            (false, false) => $($f)::+::<false, false>($($arg),*),
+        }
+    };
+}
+
 /// Per-particle inputs of the passes over real particles followed by ghosts.
 pub struct Ext<'a> {
     pub pos: &'a [[f64; 3]],
@@ -184,12 +197,10 @@ pub fn rates(
     let (psi, tags) = xsph.unwrap_or((0.0, &[]));
     #[cfg(target_arch = "x86_64")]
     if code.lanes() && !correct {
-        match (xsph.is_some(), volume) {
-            (true, true) => lanes::rates::<true, true>(nb, e, out, psi, tags, pairs),
-            (true, false) => lanes::rates::<true, false>(nb, e, out, psi, tags, pairs),
-            (false, true) => lanes::rates::<false, true>(nb, e, out, psi, tags, pairs),
-            (false, false) => lanes::rates::<false, false>(nb, e, out, psi, tags, pairs),
-        }
+        const_dispatch2!(
+            (xsph.is_some(), volume),
+            lanes::rates(nb, e, out, psi, tags, pairs)
+        );
         return;
     }
     let _ = code;
@@ -302,21 +313,10 @@ pub fn accelerations(
     let (w_dx, n) = m.artificial_stress.unwrap_or((1.0, 0.0));
     #[cfg(target_arch = "x86_64")]
     if code.lanes() && !corr {
-        let a = (pairs, count, e, m, w_dx, n, acc, visc);
-        match (m.artificial_stress.is_some(), volume) {
-            (true, true) => {
-                lanes::accelerations::<true, true>(a.0, a.1, a.2, a.3, a.4, a.5, a.6, a.7)
-            }
-            (true, false) => {
-                lanes::accelerations::<true, false>(a.0, a.1, a.2, a.3, a.4, a.5, a.6, a.7)
-            }
-            (false, true) => {
-                lanes::accelerations::<false, true>(a.0, a.1, a.2, a.3, a.4, a.5, a.6, a.7)
-            }
-            (false, false) => {
-                lanes::accelerations::<false, false>(a.0, a.1, a.2, a.3, a.4, a.5, a.6, a.7)
-            }
-        }
+        const_dispatch2!(
+            (m.artificial_stress.is_some(), volume),
+            lanes::accelerations(pairs, count, e, m, w_dx, n, acc, visc)
+        );
         return;
     }
     let _ = code;
