@@ -39,6 +39,11 @@ K2000 section (150 x 250 mm) unless given.
                                    with a tension damage above 0.5, mean sigma_xx (MPa)
   probe.py reaction RUN MS [FROM]  means of support_force_n (kN) over windows of MS ms from FROM ms
                                    (default 0) in RUN/history.csv, whole windows only, and the deflection at the end
+  probe.py relative RUN DX [XS]    every frame: mean vertical displacement (mm, down positive) of the
+                                   soffit row (initial z < DX) within DX of mid-span and within DX
+                                   of the support line x = XS (default 1.0 m), and their difference,
+                                   the deflection relative to the supports (a beam free to lift off
+                                   its rollers rises as a whole after its rebound)
   probe.py timeline RUN T1,T2,...  a Markdown table of RUN/history.csv's first row at or after each
                                    time (ms): deflection, impactor velocity, support reaction (mean
                                    of the ms before, kN), cracked / crushed / eroded, largest energy
@@ -46,6 +51,7 @@ K2000 section (150 x 250 mm) unless given.
 """
 import glob
 import sys
+import xml.etree.ElementTree as ET
 
 import meshio
 import numpy as np
@@ -271,6 +277,19 @@ def timeline(run, times):
     print("peak %.3f mm at %.3f ms; last row %.3f ms %.3f mm" % (1e3 * d[k], t[k], t[-1], 1e3 * d[-1]))
 
 
+def relative(run, dx, x_support=1.0):
+    times = [float(d.get("timestep")) for d in
+             ET.parse(run + "/vtk/series.pvd").getroot().iter("DataSet")]
+    for (_, x0, d), t in zip(frames(run), times):
+        u = d["displacement"]
+        bottom = (x0[:, 2] < dx) & (d["eroded"].ravel() == 0)
+        mid = bottom & (np.abs(x0[:, 0]) < dx)
+        sup = bottom & (np.abs(x0[:, 0] - x_support) < dx)
+        um, us = -1e3 * u[mid, 2].mean(), -1e3 * u[sup, 2].mean()
+        print("%7.2f ms  mid-span %7.2f mm  support line %6.2f mm  relative %7.2f mm"
+              % (1e3 * t, um, us, um - us))
+
+
 def reaction(run, window_ms, from_ms=0.0):
     h = np.genfromtxt(run + "/history.csv", delimiter=",", names=True)
     t, f = h["time_s"] * 1e3, h["support_force_n"] / 1e3
@@ -307,6 +326,8 @@ if __name__ == "__main__":
         column(args[0], float(args[1]))
     elif cmd == "timeline":
         timeline(args[0], [float(x) for x in args[1].split(",")])
+    elif cmd == "relative":
+        relative(args[0], float(args[1]), *map(float, args[2:]))
     elif cmd == "reaction":
         reaction(args[0], *map(float, args[1:3]))
     elif cmd == "pairs":
