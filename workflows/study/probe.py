@@ -40,8 +40,9 @@ K2000 section (150 x 250 mm) unless given.
   probe.py reaction RUN MS [FROM]  means of support_force_n (kN) over windows of MS ms from FROM ms
                                    (default 0) in RUN/history.csv, whole windows only, and the deflection at the end
   probe.py relative RUN DX [XS]    every frame: mean vertical displacement (mm, down positive) of the
-                                   soffit row (initial z < DX) within DX of mid-span and within DX
-                                   of the support line x = XS (default 1.0 m), and their difference,
+                                   particles within DX of the soffit at mid-span (the solver's
+                                   midspan_disp_m) and at the support line x = XS (default 1.0 m),
+                                   and their difference,
                                    the deflection relative to the supports (a beam free to lift off
                                    its rollers rises as a whole after its rebound)
   probe.py timeline RUN T1,T2,...  a Markdown table of RUN/history.csv's first row at or after each
@@ -278,16 +279,18 @@ def timeline(run, times):
 
 
 def relative(run, dx, x_support=1.0):
-    times = [float(d.get("timestep")) for d in
-             ET.parse(run + "/vtk/series.pvd").getroot().iter("DataSet")]
-    for (_, x0, d), t in zip(frames(run), times):
+    # The solver's mid-span set (run/setup.rs: within dx of the soffit at mid-span, eroded or
+    # not), so the first column is history.csv's midspan_disp_m at the frame's time; the same
+    # disc round the support line's soffit gives the beam's rise there.
+    pvd = ET.parse(run + "/vtk/series.pvd").getroot().iter("DataSet")
+    times = {d.get("file"): float(d.get("timestep")) for d in pvd}
+    for name, x0, d in frames(run):
         u = d["displacement"]
-        bottom = (x0[:, 2] < dx) & (d["eroded"].ravel() == 0)
-        mid = bottom & (np.abs(x0[:, 0]) < dx)
-        sup = bottom & (np.abs(x0[:, 0] - x_support) < dx)
+        mid = np.hypot(x0[:, 0], x0[:, 2]) <= dx
+        sup = np.hypot(x0[:, 0] - x_support, x0[:, 2]) <= dx
         um, us = -1e3 * u[mid, 2].mean(), -1e3 * u[sup, 2].mean()
         print("%7.2f ms  mid-span %7.2f mm  support line %6.2f mm  relative %7.2f mm"
-              % (1e3 * t, um, us, um - us))
+              % (1e3 * times[name], um, us, um - us))
 
 
 def reaction(run, window_ms, from_ms=0.0):
