@@ -150,6 +150,30 @@ fn quick_workflow_runs_end_to_end_and_balances() {
         est.rigid_plastic
     );
 
+    // The deflection relative to the support line (history.csv's relative_disp_m) is mid-span's
+    // less the soffit's over the supports, to the bit. Up to the peak the beam bears on its
+    // rollers, so the soffit over them moves only by the contact's give and local strain
+    // (at most 1.87 mm on this 25 mm lattice, 1.22 mm at 10 mm: docs/validation.md), not by the
+    // tens of millimetres of bending: a set in the wrong place (at mid-span, or the beam's end,
+    // which the rotation lifts by about 10 mm) fails the 5 % bound.
+    let (sup, rel) = (
+        column(&run, "support_line_disp_m"),
+        column(&run, "relative_disp_m"),
+    );
+    for k in 0..disp.len() {
+        assert_eq!(rel[k], disp[k] - sup[k], "row {k}");
+    }
+    let ipeak = (0..disp.len()).fold(0, |b, k| if disp[k] > disp[b] { k } else { b });
+    let moved = sup[..=ipeak].iter().fold(0.0f64, |a, s| a.max(s.abs()));
+    println!(
+        "to the peak the support line moved at most {moved:.4} m; at the peak relative {:.4} m",
+        rel[ipeak]
+    );
+    assert!(
+        moved < 0.05 * peak,
+        "support line moved {moved} m, peak {peak} m"
+    );
+
     let max_err = column(&run, "energy_error")
         .iter()
         .fold(0.0f64, |a, b| a.max(b.abs()));

@@ -6,7 +6,9 @@
 # (input_j of the last history row), J, of the model as run (half or quarter); A is the work the
 # artificial stress's forces did on the particles, W - dissipation - internal_j (src/energy.rs:
 # internal = stress work - material dissipation - artificial-stress work), positive where they
-# put energy in.
+# put energy in. "relative" is the deflection at the end relative to the supports (the last
+# relative_disp_m; "-" for a history written before that column), the residual also when the beam
+# has left its rollers.
 #
 #   variants_table.sh OUT
 set -eu
@@ -20,8 +22,8 @@ label() {
         dp) echo "DP (no cap)" ;;
     esac
 }
-echo "| variant | particles | wall (s) | peak (mm) at (ms) | at the end (mm) | peak impact force (kN) | largest energy error | cracked / crushed / eroded | W / dissipation / input (J) | A (J) |"
-echo "|---|---|---|---|---|---|---|---|---|---|"
+echo "| variant | particles | wall (s) | peak (mm) at (ms) | at the end (mm) | relative (mm) | peak impact force (kN) | largest energy error | cracked / crushed / eroded | W / dissipation / input (J) | A (J) |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|"
 for spec in k2000 s800; do
     for v in dppc avg avg_ero dp; do
         run="$out/${spec}_$v/run"
@@ -35,8 +37,9 @@ for spec in k2000 s800; do
             { e = $col["energy_error"]; if (e < 0) e = -e; if (e > emax) emax = e; last = $0 }
             END {
                 split(last, r, ",")
-                printf "| %s | %d | %.0f | %.2f at %.1f | %.2f | %.1f | %.1e | %d / %d / %d | %.0f / %.0f / %.0f | %.0f |\n",
-                    name, parts, wall, 1e3 * peak, 1e3 * tpeak, 1e3 * r[col["midspan_disp_m"]], force / 1e3, emax,
+                rel = ("relative_disp_m" in col) ? sprintf("%.2f", 1e3 * r[col["relative_disp_m"]]) : "-"
+                printf "| %s | %d | %.0f | %.2f at %.1f | %.2f | %s | %.1f | %.1e | %d / %d / %d | %.0f / %.0f / %.0f | %.0f |\n",
+                    name, parts, wall, 1e3 * peak, 1e3 * tpeak, 1e3 * r[col["midspan_disp_m"]], rel, force / 1e3, emax,
                     r[col["cracked"]], r[col["crushed"]], r[col["eroded"]],
                     work, diss, r[col["input_j"]], work - diss - r[col["internal_j"]]
             }' "$run/history.csv"

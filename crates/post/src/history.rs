@@ -17,6 +17,9 @@ pub mod col {
     pub const INTERNAL: &str = "internal_j";
     pub const DISSIPATED: &str = "dissipated_j";
     pub const CONTACT: &str = "contact_j";
+    /// Optional (written since 2026-12-23): the mid-span deflection less that of the soffit
+    /// over the supports.
+    pub const RELATIVE: &str = "relative_disp_m";
     pub const REQUIRED: [&str; 8] = [
         TIME,
         MIDSPAN,
@@ -192,6 +195,10 @@ pub struct Peaks {
     /// Mean deflection over the last 10% of the history's duration (m): the residual deflection
     /// once the beam has stopped moving, if the run lasted that long.
     pub residual_deflection: f64,
+    /// The same mean of `relative_disp_m`, the deflection relative to the support line, where
+    /// the history has that column: the residual also when the beam has left its supports,
+    /// which moves `midspan_disp_m` with it.
+    pub residual_relative: Option<f64>,
     /// Largest impact (impactor contact) force (N).
     pub peak_force: f64,
 }
@@ -207,19 +214,24 @@ impl Peaks {
         let ipeak = (0..d.len()).fold(0, |best, k| if d[k] > d[best] { k } else { best });
         let (t0, t1) = (t[0], t[t.len() - 1]);
         let tail_start = t1 - RESIDUAL_TAIL * (t1 - t0);
-        let tail: Vec<f64> = t
-            .iter()
-            .zip(d)
-            .filter(|(&tk, _)| tk >= tail_start)
-            .map(|(_, &dk)| dk)
-            .collect();
-        let residual = tail.iter().sum::<f64>() / tail.len() as f64;
+        let tail_mean = |d: &[f64]| {
+            let tail: Vec<f64> = t
+                .iter()
+                .zip(d)
+                .filter(|(&tk, _)| tk >= tail_start)
+                .map(|(_, &dk)| dk)
+                .collect();
+            tail.iter().sum::<f64>() / tail.len() as f64
+        };
+        let residual = tail_mean(d);
+        let residual_relative = h.get(col::RELATIVE).map(tail_mean);
         let f = h.column(col::IMPACT_FORCE);
         let peak_force = f.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         Peaks {
             peak_deflection: d[ipeak],
             time_to_peak: t[ipeak],
             residual_deflection: residual,
+            residual_relative,
             peak_force,
         }
     }
@@ -227,17 +239,21 @@ impl Peaks {
 
 /// Header of the per-run summary CSV (`compare` and `RUN/plots/summary.csv`).
 pub const PEAKS_CSV_HEADER: &str =
-    "run,peak_deflection_mm,time_to_peak_ms,residual_deflection_mm_mean_of_last_10pct,peak_impact_force_kn";
+    "run,peak_deflection_mm,time_to_peak_ms,residual_deflection_mm_mean_of_last_10pct,peak_impact_force_kn,\
+residual_relative_to_supports_mm_mean_of_last_10pct";
 
-/// One line of that CSV (no newline).
+/// One line of that CSV (no newline); the last field is empty for a history without
+/// `relative_disp_m`.
 pub fn peaks_csv_row(run: &str, p: &Peaks) -> String {
     format!(
-        "{},{},{},{},{}",
+        "{},{},{},{},{},{}",
         csv_field(run),
         p.peak_deflection * 1e3,
         p.time_to_peak * 1e3,
         p.residual_deflection * 1e3,
-        p.peak_force * 1e-3
+        p.peak_force * 1e-3,
+        p.residual_relative
+            .map_or(String::new(), |r| (r * 1e3).to_string())
     )
 }
 
@@ -317,6 +333,29 @@ mod tests {
             p.residual_deflection
         );
         assert_eq!(p.peak_force, 250e3);
+    }
+
+    #[test]
+    fn the_residual_relative_to_the_supports_leaves_out_the_beams_rise() {
+        // A beam bent to 20 mm that then rises 5 mm off its supports in the last half:
+        // mid-span's residual is 15 mm, the bending deflection's 20 mm.
+        let mut text = format!("{HEADER},relative_disp_m\n");
+        for k in 0..=100 {
+            let rise = if k > 50 { 0.005 } else { 0.0 };
+            text += &format!("{},0.02\n", row(k, k as f64 * 1e-3, 0.02 - rise, 0.0));
+        }
+        let p = Peaks::of(&History::parse(&text, Path::new("h.csv")).unwrap());
+        assert!((p.residual_deflection - 0.015).abs() < 1e-15);
+        assert!((p.residual_relative.unwrap() - 0.02).abs() < 1e-15);
+        let csv = peaks_csv_row("r", &p);
+        let last: f64 = csv.rsplit(',').next().unwrap().parse().unwrap();
+        assert!((last - 20.0).abs() < 1e-12, "{csv}");
+        // Without the column the CSV's field is empty, not a made-up number.
+        let old = Peaks::of(
+            &History::parse(&text.replace(",relative_disp_m", ",x"), Path::new("h.csv")).unwrap(),
+        );
+        assert_eq!(old.residual_relative, None);
+        assert!(peaks_csv_row("r", &old).ends_with(','));
     }
 
     #[test]

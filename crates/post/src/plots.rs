@@ -151,13 +151,23 @@ pub fn history_plots(h: &History, run_name: &str, dir: &Path) -> Result<Vec<Path
     };
     let mut out = Vec::new();
 
+    // With the support line's own deflection in the history, the deflection relative to it too:
+    // the two part when the beam lifts off its rollers.
+    let mut deflection_curves = vec![curve("mid-span deflection", col::MIDSPAN, 1e3)];
+    if let Some(rel) = h.get(col::RELATIVE) {
+        deflection_curves.push(Curve {
+            label: "relative to the support line".into(),
+            x: t_ms.clone(),
+            y: scaled(rel, 1e3),
+        });
+    }
     let p = dir.join("deflection.png");
     line_chart(
         &p,
         &format!("Mid-span deflection: {run_name}"),
         "time (ms)",
         "mid-span deflection (mm, downward positive)",
-        &[curve("mid-span deflection", col::MIDSPAN, 1e3)],
+        &deflection_curves,
     )?;
     out.push(p);
 

@@ -234,6 +234,12 @@ fn compare_overlays_runs_and_tabulates_peaks() {
     let rows: Vec<Vec<&str>> = csv.lines().map(|l| l.split(',').collect()).collect();
     assert_eq!(rows.len(), 3, "{csv}");
     assert_eq!(rows[0][3], "residual_deflection_mm_mean_of_last_10pct");
+    // These histories have no relative_disp_m column: its residual is left empty.
+    assert_eq!(
+        rows[0][5],
+        "residual_relative_to_supports_mm_mean_of_last_10pct"
+    );
+    assert!(rows[1..].iter().all(|r| r[5].is_empty()), "{csv}");
     for (row, (name, s)) in rows[1..].iter().zip([("coarse", 1.0), ("fine", 0.5)]) {
         let v = |i: usize| row[i].parse::<f64>().unwrap();
         assert_eq!(row[0], name);

@@ -103,3 +103,42 @@ fn agree(corrected: bool) {
         "{worst:?} vs peak {peak}"
     );
 }
+
+/// `relative_disp_m` of `history.csv` is the mid-span deflection less that of the soffit over
+/// the supports: a beam rising off its rollers as a rigid body (no gravity, no impactor, every
+/// particle at 0.5 m/s upward) moves both by `v t`, and their difference stays at round-off,
+/// where `midspan_disp_m` alone reads the rise as deflection.
+#[test]
+fn the_deflection_relative_to_the_supports_leaves_out_a_rigid_rise() {
+    let toml = beam_scene("", false);
+    let start = toml.find("[impactor]").unwrap();
+    let end = toml.find("[[supports]]").unwrap();
+    let toml = format!("{}{}", &toml[..start], &toml[end..])
+        .replace("[numerics]\n", "[numerics]\ngravity = [0.0, 0.0, 0.0]\n");
+    let sc = scene(&toml);
+    assert!(sc.impactor.is_none());
+    let v = 0.5;
+    let pts = lattice([-0.3, -0.03, 0.0], [0.3, 0.03, 0.06], 0.01);
+    let set = particle_set(
+        sc.clone(),
+        vec![Part::new(pts, "concrete").velocity(move |_| [0.0, 0.0, v])],
+    );
+    let mut s = Solver::new(&set, sc).unwrap();
+    for _ in 0..200 {
+        s.step();
+    }
+    let rise = v * s.clock.time;
+    let (mid, sup) = (s.midspan_disp(), s.support_line_disp());
+    let row = s.row();
+    eprintln!(
+        "t = {:e} s: mid-span {mid:e} m, support line {sup:e} m",
+        s.clock.time
+    );
+    assert!(rise > 1e-4, "the beam has risen {rise} m");
+    assert!(
+        (mid + rise).abs() < 1e-12 && (sup + rise).abs() < 1e-12,
+        "{mid} {sup} {rise}"
+    );
+    assert_eq!((row.midspan_disp, row.support_line_disp), (mid, sup));
+    assert!((mid - sup).abs() < 1e-14, "relative {:e}", mid - sup);
+}

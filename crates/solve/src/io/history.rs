@@ -7,7 +7,11 @@
 //! rigid impactor and `model.body_interaction = "contact"`, the downward contact force of the
 //! other bodies on the beam: the same force for an impactor made of particles);
 //! `support_force_n` the vertical reaction of the supports on the particles, upward positive;
-//! `midspan_disp_m` is positive downward (METHOD.md section 8). With symmetry planes, forces,
+//! `midspan_disp_m` is positive downward (METHOD.md section 8), the mean over the soffit's
+//! particles within dx of mid-span; `support_line_disp_m` is the same mean over the soffit
+//! within dx of each support's x, and `relative_disp_m` the first less the second: the
+//! deflection relative to the support line, which is the beam's bending deflection (and its
+//! residual) also after it has lifted off its rollers (`uplift = "free"`). With symmetry planes, forces,
 //! energies and momenta are those of the modelled part. `artificial_stress_j` is the work the
 //! artificial stress has done on the particles; `internal_j` books it as stored energy (less
 //! it), so `energy_error` cannot show it; a large value is energy that a numerical term, not the
@@ -21,7 +25,8 @@ use std::path::Path;
 pub const HEADER: &str =
     "step,time_s,dt_s,midspan_disp_m,impactor_pos_m,impactor_vel_mps,impact_force_n,\
 support_force_n,kinetic_j,internal_j,dissipated_j,contact_j,energy_error,input_j,viscous_j,\
-material_dissipation_j,momentum_x,momentum_y,momentum_z,impactor_momentum_z,cracked,crushed,eroded,artificial_stress_j";
+material_dissipation_j,momentum_x,momentum_y,momentum_z,impactor_momentum_z,cracked,crushed,eroded,artificial_stress_j,\
+support_line_disp_m,relative_disp_m";
 
 /// One row of the history.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -49,6 +54,9 @@ pub struct Row {
     pub eroded: usize,
     /// Work the artificial stress has done on the particles since t = 0, J.
     pub artificial_stress: f64,
+    /// Deflection of the soffit over the supports (positive downward); the file's
+    /// `relative_disp_m` is `midspan_disp` less it.
+    pub support_line_disp: f64,
 }
 
 pub struct History {
@@ -130,7 +138,7 @@ impl History {
         self.line.clear();
         let _ = write!(
             self.line,
-            "{},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{},{},{},{:e}",
+            "{},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{},{},{},{:e},{:e},{:e}",
             r.step,
             r.time,
             r.dt,
@@ -154,7 +162,9 @@ impl History {
             r.cracked,
             r.crushed,
             r.eroded,
-            r.artificial_stress
+            r.artificial_stress,
+            r.support_line_disp,
+            r.midspan_disp - r.support_line_disp
         );
         // The row cut to the file's columns.
         let line = &self.line;
@@ -212,6 +222,7 @@ mod tests {
                 step,
                 time: step as f64 * 1e-6,
                 artificial_stress: 0.5,
+                support_line_disp: 0.25,
                 ..Default::default()
             })
             .unwrap();
@@ -224,24 +235,25 @@ mod tests {
         let kept = rows(&path);
         assert_eq!(kept.len(), 3, "{kept:?}");
         assert!(
-            kept[2].starts_with("10,") && kept[2].ends_with(",5e-1"),
+            kept[2].starts_with("10,") && kept[2].ends_with(",5e-1,2.5e-1,-2.5e-1"),
             "{kept:?}"
         );
 
         // An older version's file (one column fewer) goes on in its own columns.
-        let older = HEADER.trim_end_matches(",artificial_stress_j");
-        let cut = |l: &str| l.trim_end_matches(",5e-1").to_string();
+        let older = HEADER.trim_end_matches(",relative_disp_m");
+        let cut = |l: &str| l.trim_end_matches(",-2.5e-1").to_string();
         let old: Vec<String> = [older.to_string(), cut(&kept[1]), cut(&kept[2])].to_vec();
         std::fs::write(&path, old.join("\n") + "\n").unwrap();
         let (mut h, note) = History::resume(&path, 10).unwrap();
         assert!(
             note.unwrap()
-                .ends_with("without the columns artificial_stress_j"),
+                .ends_with("without the columns relative_disp_m"),
             "the note names what is left out"
         );
         h.write(&Row {
             step: 11,
             artificial_stress: 0.5,
+            support_line_disp: 0.25,
             ..Default::default()
         })
         .unwrap();
@@ -254,7 +266,7 @@ mod tests {
             "{now:?}"
         );
         assert!(
-            now[3].starts_with("11,") && now[3].ends_with(",0"),
+            now[3].starts_with("11,") && now[3].ends_with(",5e-1,2.5e-1"),
             "{now:?}"
         );
 

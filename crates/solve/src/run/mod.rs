@@ -132,6 +132,11 @@ struct Derived {
     /// Particles on the soffit at mid-span (METHOD.md section 8).
     midspan: Vec<usize>,
     midspan_z0: f64,
+    /// Particles on the soffit over the supports, the same disc about each support's x: their
+    /// mean deflection is how far the beam has risen or sunk there, so the mid-span deflection
+    /// less it is the bending deflection even when the beam leaves its rollers.
+    support_line: Vec<usize>,
+    support_line_z0: f64,
     dt_contact: f64,
     /// `W(dx, h0)` for the artificial stress.
     w_dx: f64,

@@ -125,6 +125,18 @@ impl Solver {
             Vec::new()
         };
         let midspan_z0 = mean_z(&state.pos0, &midspan);
+        let support_line: Vec<usize> = if scene.beam.is_some() {
+            let near = |p: &[f64; 3]| {
+                scene
+                    .supports
+                    .iter()
+                    .any(|s| (p[0] - s.position[0]).hypot(p[2]) <= dx)
+            };
+            (0..state.len()).filter(|&i| near(&state.pos0[i])).collect()
+        } else {
+            Vec::new()
+        };
+        let support_line_z0 = mean_z(&state.pos0, &support_line);
         let has_contact = impactor.is_some() || !scene.supports.is_empty() || !body.is_empty();
         let dt_contact = if has_contact {
             (0..state.len())
@@ -159,6 +171,8 @@ impl Solver {
             body,
             midspan,
             midspan_z0,
+            support_line,
+            support_line_z0,
             dt_contact,
             w_dx: kernel::w(dx, h0),
             any_rebar: state.tag.iter().any(|t| t.is_rebar()),
@@ -226,6 +240,15 @@ impl Solver {
             return 0.0;
         }
         -(mean_z(&self.state.pos, &self.d.midspan) - self.d.midspan_z0)
+    }
+
+    /// Deflection of the soffit over the supports, positive downward: the contact's give while
+    /// the beam bears on them, the beam's rise when it lifts off (0 without supports).
+    pub fn support_line_disp(&self) -> f64 {
+        if self.d.support_line.is_empty() {
+            return 0.0;
+        }
+        -(mean_z(&self.state.pos, &self.d.support_line) - self.d.support_line_z0)
     }
 }
 

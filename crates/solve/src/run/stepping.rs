@@ -143,6 +143,7 @@ impl Solver {
             time: self.clock.time,
             dt: self.clock.dt,
             midspan_disp: self.midspan_disp(),
+            support_line_disp: self.support_line_disp(),
             impactor_pos: ip,
             impactor_vel: iv,
             impact_force: self.last.impact_force,
