@@ -45,6 +45,9 @@ K2000 section (150 x 250 mm) unless given.
                                    and their difference,
                                    the deflection relative to the supports (a beam free to lift off
                                    its rollers rises as a whole after its rebound)
+  probe.py rows VTU                median largest principal strain (microstrain) of the concrete
+                                   in the outer two particle rows of the soffit, the top face and
+                                   the side faces, per 0.1 m from mid-span, in one frame
   probe.py timeline RUN T1,T2,...  a Markdown table of RUN/history.csv's first row at or after each
                                    time (ms): deflection, impactor velocity, support reaction (mean
                                    of the ms before, kN), cracked / crushed / eroded, largest energy
@@ -293,6 +296,24 @@ def relative(run, dx, x_support=1.0):
               % (1e3 * times[name], um, us, um - us))
 
 
+def rows(vtu):
+    m = meshio.read(vtu)
+    d = m.point_data
+    x0 = m.points - d["displacement"]
+    e, c = d["max_principal_strain"], d["material"] == 0
+    zs, ys = np.unique(np.round(x0[c, 2], 6)), np.unique(np.round(np.abs(x0[c, 1]), 6))
+    near = lambda a, v: np.isclose(a, v, atol=1e-6)
+    layers = {"soffit": near(x0[:, 2], zs[0]), "soffit+1": near(x0[:, 2], zs[1]),
+              "top": near(x0[:, 2], zs[-1]), "top-1": near(x0[:, 2], zs[-2]),
+              "side": near(np.abs(x0[:, 1]), ys[-1]), "side-1": near(np.abs(x0[:, 1]), ys[-2])}
+    print("x from (m) " + " ".join("%9s" % k for k in layers))
+    for a in np.arange(0.0, x0[c, 0].max(), 0.1):
+        s = c & (x0[:, 0] >= a) & (x0[:, 0] < a + 0.1)
+        print("%10.1f " % a + " ".join(
+            "%9.0f" % (1e6 * np.median(e[s & r])) if (s & r).any() else "%9s" % "-"
+            for r in layers.values()))
+
+
 def reaction(run, window_ms, from_ms=0.0):
     h = np.genfromtxt(run + "/history.csv", delimiter=",", names=True)
     t, f = h["time_s"] * 1e3, h["support_force_n"] / 1e3
@@ -331,6 +352,8 @@ if __name__ == "__main__":
         timeline(args[0], [float(x) for x in args[1].split(",")])
     elif cmd == "relative":
         relative(args[0], float(args[1]), *map(float, args[2:]))
+    elif cmd == "rows":
+        rows(args[0])
     elif cmd == "reaction":
         reaction(args[0], *map(float, args[1:3]))
     elif cmd == "pairs":
