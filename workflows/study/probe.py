@@ -47,7 +47,9 @@ K2000 section (150 x 250 mm) unless given.
                                    its rollers rises as a whole after its rebound)
   probe.py rows VTU                median largest principal strain (microstrain) of the concrete
                                    in the outer two particle rows of the soffit, the top face and
-                                   the side faces, per 0.1 m from mid-span, in one frame
+                                   the side faces (each without the edges) and along the soffit's
+                                   and the top's edges (where they meet a side face), per 0.1 m
+                                   from mid-span, in one frame
   probe.py timeline RUN T1,T2,...  a Markdown table of RUN/history.csv's first row at or after each
                                    time (ms): deflection, impactor velocity, support reaction (mean
                                    of the ms before, kN), cracked / crushed / eroded, largest energy
@@ -303,14 +305,18 @@ def rows(vtu):
     e, c = d["max_principal_strain"], d["material"] == 0
     zs, ys = np.unique(np.round(x0[c, 2], 6)), np.unique(np.round(np.abs(x0[c, 1]), 6))
     near = lambda a, v: np.isclose(a, v, atol=1e-6)
-    layers = {"soffit": near(x0[:, 2], zs[0]), "soffit+1": near(x0[:, 2], zs[1]),
-              "top": near(x0[:, 2], zs[-1]), "top-1": near(x0[:, 2], zs[-2]),
-              "side": near(np.abs(x0[:, 1]), ys[-1]), "side-1": near(np.abs(x0[:, 1]), ys[-2])}
-    print("x from (m) " + " ".join("%9s" % k for k in layers))
+    z, y = x0[:, 2], np.abs(x0[:, 1])
+    side, side1 = near(y, ys[-1]), near(y, ys[-2])
+    bot, bot1, top, top1 = (near(z, zs[k]) for k in (0, 1, -1, -2))
+    inner = ~side
+    layers = {"soffit": bot & inner, "soffit+1": bot1 & inner, "top": top & inner,
+              "top-1": top1 & inner, "side": side & ~bot & ~top, "side-1": side1 & ~bot & ~top,
+              "soffit edge": bot & side, "top edge": top & side}
+    print("x from (m) " + " ".join("%11s" % k for k in layers))
     for a in np.arange(0.0, x0[c, 0].max(), 0.1):
         s = c & (x0[:, 0] >= a) & (x0[:, 0] < a + 0.1)
         print("%10.1f " % a + " ".join(
-            "%9.0f" % (1e6 * np.median(e[s & r])) if (s & r).any() else "%9s" % "-"
+            "%11.0f" % (1e6 * np.median(e[s & r])) if (s & r).any() else "%11s" % "-"
             for r in layers.values()))
 
 
