@@ -44,7 +44,9 @@ K2000 section (150 x 250 mm) unless given.
                                    midspan_disp_m) and at the support line x = XS (default 1.0 m),
                                    and their difference,
                                    the deflection relative to the supports (a beam free to lift off
-                                   its rollers rises as a whole after its rebound)
+                                   its rollers rises as a whole after its rebound); histories
+                                   written since 2026-12-23 (8fcca99) have it every row as
+                                   relative_disp_m, this is for the runs before
   probe.py rows VTU                median largest principal strain (microstrain) of the concrete
                                    in the outer two particle rows of the soffit, the top face and
                                    the side faces (each without the edges) and along the soffit's

@@ -117,26 +117,15 @@ impl Solver {
             BodyInteraction::Kernel => Vec::new(),
             BodyInteraction::Contact => state.pos0.iter().map(|p| scene.body_of(p)).collect(),
         };
-        let midspan: Vec<usize> = if scene.beam.is_some() {
-            (0..state.len())
-                .filter(|&i| (state.pos0[i][0].powi(2) + state.pos0[i][2].powi(2)).sqrt() <= dx)
-                .collect()
-        } else {
-            Vec::new()
-        };
-        let midspan_z0 = mean_z(&state.pos0, &midspan);
-        let support_line: Vec<usize> = if scene.beam.is_some() {
-            let near = |p: &[f64; 3]| {
-                scene
-                    .supports
-                    .iter()
-                    .any(|s| (p[0] - s.position[0]).hypot(p[2]) <= dx)
-            };
-            (0..state.len()).filter(|&i| near(&state.pos0[i])).collect()
-        } else {
-            Vec::new()
-        };
-        let support_line_z0 = mean_z(&state.pos0, &support_line);
+        // The soffit particles within dx of mid-span (METHOD.md section 8) and of each support's x.
+        let beam = scene.beam.is_some();
+        let midspan = soffit_discs(&state.pos0, beam, &[0.0], dx);
+        let supports_x: Vec<f64> = scene.supports.iter().map(|s| s.position[0]).collect();
+        let support_line = soffit_discs(&state.pos0, beam, &supports_x, dx);
+        let (midspan_z0, support_line_z0) = (
+            mean_z(&state.pos0, &midspan),
+            mean_z(&state.pos0, &support_line),
+        );
         let has_contact = impactor.is_some() || !scene.supports.is_empty() || !body.is_empty();
         let dt_contact = if has_contact {
             (0..state.len())
@@ -236,20 +225,42 @@ impl Solver {
 
     /// Mid-span deflection, positive downward.
     pub fn midspan_disp(&self) -> f64 {
-        if self.d.midspan.is_empty() {
-            return 0.0;
-        }
-        -(mean_z(&self.state.pos, &self.d.midspan) - self.d.midspan_z0)
+        drop_of(&self.state.pos, &self.d.midspan, self.d.midspan_z0)
     }
 
     /// Deflection of the soffit over the supports, positive downward: the contact's give while
     /// the beam bears on them, the beam's rise when it lifts off (0 without supports).
     pub fn support_line_disp(&self) -> f64 {
-        if self.d.support_line.is_empty() {
-            return 0.0;
-        }
-        -(mean_z(&self.state.pos, &self.d.support_line) - self.d.support_line_z0)
+        drop_of(
+            &self.state.pos,
+            &self.d.support_line,
+            self.d.support_line_z0,
+        )
     }
+}
+
+/// Particles whose initial position lies within `dx` of the soffit (z = 0) at any of the `xs`;
+/// none without a beam.
+fn soffit_discs(pos0: &[[f64; 3]], beam: bool, xs: &[f64], dx: f64) -> Vec<usize> {
+    if !beam {
+        return Vec::new();
+    }
+    (0..pos0.len())
+        .filter(|&i| {
+            let p = pos0[i];
+            // sqrt of the sum, not hypot: the mid-span set stays the one of every earlier run.
+            xs.iter()
+                .any(|x| ((p[0] - x).powi(2) + p[2].powi(2)).sqrt() <= dx)
+        })
+        .collect()
+}
+
+/// How far the mean height of `idx` has fallen below `z0`; 0 for an empty set.
+fn drop_of(pos: &[[f64; 3]], idx: &[usize], z0: f64) -> f64 {
+    if idx.is_empty() {
+        return 0.0;
+    }
+    -(mean_z(pos, idx) - z0)
 }
 
 fn mean_z(pos: &[[f64; 3]], idx: &[usize]) -> f64 {
