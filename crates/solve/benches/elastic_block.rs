@@ -7,7 +7,8 @@
 //! `cargo bench -p rcsph-solve` (env `RCSPH_BENCH_N` = particles per edge, `RCSPH_BENCH_STEPS`,
 //! `RCSPH_BENCH_FORM` = `volume` (default) or `density`, the `numerics.stress_form`,
 //! `RCSPH_BENCH_MODES` = `reused`, `fresh` or `both`, `RCSPH_BENCH_CODE` = `scalar` to time
-//! the scalar passes where the CPU runs the AVX2 ones).
+//! the scalar passes where the CPU runs the AVX2 ones, `RCSPH_BENCH_THREADS` = `1`, `2` or
+//! `both`).
 
 #[path = "../tests/common/mod.rs"]
 mod common;
@@ -71,6 +72,13 @@ fn main() {
         "fresh" => &[true],
         _ => &[false, true],
     };
+    // `RCSPH_BENCH_THREADS` = `1`, `2` or `both` (default): which pools to run, so that a
+    // profile of one thread count is not mixed with the other.
+    let thread_counts: Vec<usize> = match std::env::var("RCSPH_BENCH_THREADS").as_deref() {
+        Ok("1") => vec![1],
+        Ok("2") => vec![2],
+        _ => vec![1, 2],
+    };
     for &fresh in fresh_modes {
         println!(
             "{}",
@@ -81,7 +89,7 @@ fn main() {
             }
         );
         let mut base = None;
-        for threads in [1usize, 2] {
+        for &threads in &thread_counts {
             let pool = rayon::ThreadPoolBuilder::new()
                 .num_threads(threads)
                 .build()
