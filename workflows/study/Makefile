@@ -12,6 +12,8 @@
 #   make -C workflows/study barsteel              12.5 mm with 15 mm steel-only bars
 #   make -C workflows/study composite             12.5 mm with composite D13 bar cells (the reading before 9.19)
 #   make -C workflows/study steel25               25 mm with steel-alone D13 bar cells (as at 16.7 mm and finer)
+#   make -C workflows/study residual              25 mm to 60 ms: fy x1.25, x1.5, v0 3.11, 2.2 m/s, Cowper-Symonds
+#                                                 steel, against Kishi's D1 (residual.py prints the table)
 #   make -C workflows/study table                 out/table.md from every finished run
 #   make -C workflows/study table EARLIER=F       ... and the rows in F of runs out/ no longer has
 #   make -C workflows/study figures               history overlays, out/*.png, copied to docs/figures/study_*
@@ -40,7 +42,7 @@ DXS     ?= 0.025 0.0166666666666667 0.0125
 ETAS    ?= 1.2 1.5
 CFLS    ?= 0.1 0.5
 
-.PHONY: resolution eta cfl noerosion rate quarter impactor corrected tensionoff elastic barcells barsteel composite steel25 table figures pareto tools
+.PHONY: residual resolution eta cfl noerosion rate quarter impactor corrected tensionoff elastic barcells barsteel composite steel25 table figures pareto tools
 .SECONDARY:
 .DELETE_ON_ERROR:
 
@@ -78,6 +80,30 @@ RATE_TIMES ?= 1e-6 2.36e-6
 RATE_CASES := $(foreach d,$(RATE_DXS),$(foreach t,$(RATE_TIMES),$(foreach c,$(RATE_CFLS),$(call name,$(d),1.3,$(c))_rate$(t))))
 $(foreach d,$(RATE_DXS),$(foreach t,$(RATE_TIMES),$(foreach c,$(RATE_CFLS),$(eval $(call case,$(call name,$(d),1.3,$(c))_rate$(t),numerics.dx=$(d) numerics.cfl=$(c) model.erosion_strain="rate" model.erosion_time=$(t))))))
 rate: $(foreach c,$(RATE_CASES),$(OUT)/$(c)/run/summary.json)
+
+# What the residual deflection tracks (docs/validation.md, "What the residual deflection
+# tracks"): the 25 mm default to 60 ms with the bars' yield stress x1.25 and x1.5, the impact
+# speed for a half and a quarter of the energy, and the steel rate-dependent (Cowper-Symonds,
+# Jones's mild steel C = 40.4 /s, P = 5; docs/model.md 22); frames every 2 ms. residual.py
+# prints the table against Kishi's D1 for each case's P_us and energy.
+RESID := numerics.dx=0.025 numerics.end_time=0.06 output.frame_every=0.002 output.checkpoint_every=0.01
+# $(call rcase,NAME,SETTINGS)
+define rcase
+$(OUT)/residual_$(1)/particles.bin: $(SCENE) | tools
+	@mkdir -p $$(@D)
+	$(BIN)/rcsph-prep $$< -o $$@ $(foreach s,$(RESID) $(2),--set $(s))
+$(OUT)/residual_$(1)/run/summary.json: $(OUT)/residual_$(1)/particles.bin
+	$(ROOT)/workflows/solve-or-resume.sh $(BIN)/rcsph-solve $$< $$(@D) --threads $(THREADS) --quiet
+endef
+RESID_CASES := base fy1.25 fy1.5 v3.11 v2.2 cs40.4_5
+$(eval $(call rcase,base,))
+$(eval $(call rcase,fy1.25,materials.steel.yield_stress=457.5e6))
+$(eval $(call rcase,fy1.5,materials.steel.yield_stress=549e6))
+$(eval $(call rcase,v3.11,impactor.velocity=3.111))
+$(eval $(call rcase,v2.2,impactor.velocity=2.2))
+$(eval $(call rcase,cs40.4_5,materials.steel.cowper_symonds_c=40.4 materials.steel.cowper_symonds_p=5))
+residual: $(foreach c,$(RESID_CASES),$(OUT)/residual_$(c)/run/summary.json)
+	python3 residual.py $(OUT)
 
 # 12.5 mm with the D13 bars as composite cells (steel fraction 0.85), the reading before
 # docs/model.md 9.19: the run of docs/tradeoffs.md, "12.5 mm with the fixed crack".

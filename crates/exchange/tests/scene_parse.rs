@@ -92,3 +92,53 @@ fn crack_closure_by_opening_needs_the_crack_reading() {
     assert_eq!(e.key, "model.tension_damage", "{e}");
     assert!(e.to_string().contains("fixed_crack"), "{e}");
 }
+
+/// docs/model.md 22: the steel's Cowper-Symonds law takes both parameters or neither, each
+/// positive, and goes through `--set` and the embedded scene's round trip.
+#[test]
+fn cowper_symonds_takes_both_parameters_or_neither() {
+    let with = |extra: &[&str]| {
+        let sets: Vec<String> = extra.iter().map(|s| s.to_string()).collect();
+        Scene::from_file(&k2000(), &sets)
+    };
+    let s = with(&[
+        "materials.steel.cowper_symonds_c=40.4",
+        "materials.steel.cowper_symonds_p=5",
+    ])
+    .unwrap();
+    let back = Scene::from_toml_str(&s.to_toml_string(), "roundtrip", &[]).unwrap();
+    assert_eq!(s, back);
+    match &back.materials["steel"] {
+        rcsph_exchange::scene::MaterialSpec::VonMises(v) => {
+            assert_eq!(
+                (v.cowper_symonds_c, v.cowper_symonds_p),
+                (Some(40.4), Some(5.0))
+            );
+        }
+        other => panic!("steel is {other:?}"),
+    }
+    for (sets, key, says) in [
+        (
+            &["materials.steel.cowper_symonds_c=40.4"][..],
+            "materials.steel.cowper_symonds_c",
+            "cowper_symonds_p",
+        ),
+        (
+            &["materials.steel.cowper_symonds_p=5"][..],
+            "materials.steel.cowper_symonds_p",
+            "cowper_symonds_c",
+        ),
+        (
+            &[
+                "materials.steel.cowper_symonds_c=-1",
+                "materials.steel.cowper_symonds_p=5",
+            ][..],
+            "materials.steel.cowper_symonds_c",
+            "> 0",
+        ),
+    ] {
+        let e = with(sets).unwrap_err();
+        assert_eq!(e.key, key, "{e}");
+        assert!(e.to_string().contains(says), "{e}");
+    }
+}

@@ -193,6 +193,8 @@ impl Point {
             spin: *spin,
             strain,
             dx: self.dx,
+            // A strain path has no time: a rate law sees no rate (factor 1).
+            dt: 0.0,
         };
         let d = self.material.update(&mut stress, &mut history, &step);
         (stress, history, strain, d)

@@ -52,6 +52,7 @@ fn step(deps: Sym6, strain: Sym6) -> StrainStep {
         spin: Matrix3::zeros(),
         strain,
         dx: 0.025,
+        dt: 1e-6,
     }
 }
 

@@ -63,7 +63,7 @@ proptest! {
             let w = spin(w);
             strain = rcsph_solve::materials::rotate(&strain, &w);
             for k in 0..6 { strain[k] += deps[k]; }
-            let d = m.update(&mut stress, &mut h, &StrainStep { deps, spin: w, strain, dx: 0.01 });
+            let d = m.update(&mut stress, &mut h, &StrainStep { deps, spin: w, strain, dx: 0.01, dt: 1e-6 });
             prop_assert!(d.is_finite());
             if which != 1 {
                 // Non-negative in steps of any size, except in the orthotropic reading, which
@@ -89,12 +89,12 @@ proptest! {
         let s = steel();
         let m = VonMises::new(&VonMisesParams {
             density: s.density, youngs_modulus: s.youngs_modulus, poisson_ratio: s.poisson_ratio,
-            yield_stress: s.yield_stress, hardening_modulus: s.youngs_modulus / 100.0,
+            yield_stress: s.yield_stress, hardening_modulus: s.youngs_modulus / 100.0, rate: None,
         });
         let mut h = [0.0];
         let mut stress = [0.0; 6];
         for (deps, w) in incs {
-            let d = m.update(&mut stress, &mut h, &StrainStep { deps, spin: spin(w), strain: [0.0; 6], dx: 0.01 });
+            let d = m.update(&mut stress, &mut h, &StrainStep { deps, spin: spin(w), strain: [0.0; 6], dx: 0.01, dt: 1e-6 });
             prop_assert!(d.is_finite() && stress.iter().all(|v| v.is_finite()));
             prop_assert!(m.yield_function(&stress, &h) <= 1e-9 * s.yield_stress);
             prop_assert!(trace(&stress).is_finite() && j2(&stress) >= 0.0);

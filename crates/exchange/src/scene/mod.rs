@@ -419,6 +419,14 @@ pub struct VonMisesSpec {
     /// Hardening modulus H_s (Pa); default E/100.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub hardening_modulus: Option<f64>,
+    /// Cowper-Symonds strain-rate hardening `fy (1 + (rate / C)^(1/P))`, LS-DYNA's SRC (1/s):
+    /// given with `cowper_symonds_p` or not at all; without them the steel is rate-independent,
+    /// as in METHOD.md (docs/model.md 22).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cowper_symonds_c: Option<f64>,
+    /// The Cowper-Symonds exponent P (LS-DYNA's SRP).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cowper_symonds_p: Option<f64>,
 }
 
 impl MaterialSpec {

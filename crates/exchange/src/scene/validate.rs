@@ -270,6 +270,27 @@ impl Checker<'_> {
                     if let Some(h) = v.hardening_modulus {
                         self.non_negative(&k("hardening_modulus"), h)?;
                     }
+                    match (v.cowper_symonds_c, v.cowper_symonds_p) {
+                        (Some(c), Some(p)) => {
+                            self.positive(&k("cowper_symonds_c"), c)?;
+                            self.positive(&k("cowper_symonds_p"), p)?;
+                        }
+                        (None, None) => {}
+                        (Some(c), None) => {
+                            return Err(self.err(
+                                &k("cowper_symonds_c"),
+                                c,
+                                "expected cowper_symonds_p too (both or neither)",
+                            ))
+                        }
+                        (None, Some(p)) => {
+                            return Err(self.err(
+                                &k("cowper_symonds_p"),
+                                p,
+                                "expected cowper_symonds_c too (both or neither)",
+                            ))
+                        }
+                    }
                 }
             }
         }

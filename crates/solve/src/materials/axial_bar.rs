@@ -13,8 +13,12 @@
 //! `d <- (d + W dt d) / |...|`, which is the Jaumann rotation of `s d (x) d` that every other
 //! model applies to its stress, so a rigid rotation carries the bar's stress with it.
 //!
+//! With a rate law (docs/model.md 22) the flow stress is scaled at the axial strain rate
+//! `|d . deps . d| / dt`, as the 3-D model scales it at its effective rate.
+//!
 //! History: `[s, eps_p, d_x, d_y, d_z]`.
 
+use super::rate::{self, CowperSymonds};
 use super::{Material, PointReport, StrainStep};
 use rcsph_exchange::tensor::Sym6;
 
@@ -25,6 +29,7 @@ pub struct AxialBar {
     youngs_modulus: f64,
     yield_stress: f64,
     hardening: f64,
+    rate: Option<CowperSymonds>,
     axis: [f64; 3],
 }
 
@@ -41,6 +46,7 @@ impl AxialBar {
             youngs_modulus: p.youngs_modulus,
             yield_stress: p.yield_stress,
             hardening: p.hardening_modulus,
+            rate: p.rate,
             axis,
         }
     }
@@ -111,12 +117,14 @@ impl Material for AxialBar {
             + e[2] * d[2] * d[2]
             + 2.0 * (e[3] * d[0] * d[1] + e[4] * d[1] * d[2] + e[5] * d[2] * d[0]);
         let trial = s0 + self.youngs_modulus * de;
-        let excess = trial.abs() - self.flow_stress(h);
+        // Without a rate law `k` is 1 and the products below are exact.
+        let k = rate::factor(self.rate, de.abs(), step.dt);
+        let excess = trial.abs() - k * self.flow_stress(h);
         let (s, dissipated) = if excess <= 0.0 {
             (trial, 0.0)
         } else {
-            // Return: |s| shrinks by E dgamma while the flow stress grows by H dgamma.
-            let dgamma = excess / (self.youngs_modulus + self.hardening);
+            // Return: |s| shrinks by E dgamma while the flow stress grows by k H dgamma.
+            let dgamma = excess / (self.youngs_modulus + k * self.hardening);
             let s = trial - trial.signum() * self.youngs_modulus * dgamma;
             h[EPS_P] += dgamma;
             (s, s.abs() * dgamma)
@@ -140,6 +148,7 @@ impl Material for AxialBar {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::materials::rate::CowperSymonds;
     use crate::materials::von_mises::VonMisesParams;
     use nalgebra::Matrix3;
 
@@ -155,6 +164,7 @@ mod tests {
                 poisson_ratio: 0.3,
                 yield_stress: FY,
                 hardening_modulus: H,
+                rate: None,
             },
             axis,
         );
@@ -169,7 +179,46 @@ mod tests {
             spin,
             strain: [0.0; 6],
             dx: 0.01,
+            dt: 1e-6,
         }
+    }
+
+    /// docs/model.md 22: pulled along its axis (here y) at `de / dt` = 1 /s with Cowper-Symonds
+    /// (C = 40.4 /s, P = 5), the bar's axial stress flows on `k (fy + H eps_p)`, `k = 1.4772`.
+    #[test]
+    fn cowper_symonds_scales_the_bars_flow_stress() {
+        let law = CowperSymonds { c: 40.4, p: 5.0 };
+        let m = AxialBar::new(
+            &VonMisesParams {
+                density: 7850.0,
+                youngs_modulus: E,
+                poisson_ratio: 0.3,
+                yield_stress: FY,
+                hardening_modulus: H,
+                rate: Some(law),
+            },
+            [0.0, 1.0, 0.0],
+        );
+        let mut h = [0.0; 5];
+        m.init_history(&mut h);
+        let mut s = [0.0; 6];
+        let de = 1e-6;
+        let st = StrainStep {
+            dt: de,
+            ..step([0.0, de, 0.0, 0.0, 0.0, 0.0], Matrix3::zeros())
+        };
+        for _ in 0..10_000 {
+            m.update(&mut s, &mut h, &st);
+        }
+        let (axial, _) = AxialBar::axial(&h);
+        let k = 1.0 + (1.0f64 / 40.4).powf(0.2);
+        assert!(h[EPS_P] > 0.0);
+        assert!(
+            (axial - k * m.flow_stress(&h)).abs() < 1e-9 * FY,
+            "{axial} against {}",
+            k * m.flow_stress(&h)
+        );
+        assert!((s[1] - axial).abs() < 1e-6 * FY);
     }
 
     #[test]

@@ -55,6 +55,7 @@ mod tests {
             spin: Matrix3::zeros(),
             strain: [0.0; 6],
             dx: 0.01,
+            dt: 1e-6,
         };
         m.update(&mut s, &mut [], &step);
         assert!((s[0] / 1e-4 - m.p_wave_modulus()).abs() < 1e-3);

@@ -14,6 +14,7 @@ pub mod axial_bar;
 pub mod composite;
 pub mod dppc;
 pub mod elastic;
+pub mod rate;
 pub mod von_mises;
 
 use nalgebra::Matrix3;
@@ -34,6 +35,8 @@ pub struct StrainStep {
     pub strain: Sym6,
     /// Particle size, for the crack-band regularisation.
     pub dx: f64,
+    /// The step's time increment (s): rate-dependent models divide by it.
+    pub dt: f64,
 }
 
 /// Per-particle state a material reports for output, read from its history.
@@ -304,6 +307,11 @@ fn von_mises_params(m: &rcsph_exchange::scene::VonMisesSpec, s: f64) -> von_mise
         poisson_ratio: m.poisson_ratio,
         yield_stress: m.yield_stress * s,
         hardening_modulus: m.hardening_modulus.unwrap_or(m.youngs_modulus / 100.0) * s,
+        // A factor on the flow stress: the steel fraction does not scale it.
+        rate: match (m.cowper_symonds_c, m.cowper_symonds_p) {
+            (Some(c), Some(p)) => Some(rate::CowperSymonds { c, p }),
+            _ => None,
+        },
     }
 }
 
@@ -390,6 +398,8 @@ mod tests {
             poisson_ratio: 0.3,
             yield_stress: 366e6,
             hardening_modulus: None,
+            cowper_symonds_c: None,
+            cowper_symonds_p: None,
         };
         let axial = axial_bar::AxialBar::new(&von_mises_params(&steel, 0.3), [1.0, 0.0, 0.0]);
         let matrix = build_spec(&MaterialSpec::Dppc(concrete()), 0.7, &model);

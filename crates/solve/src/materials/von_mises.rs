@@ -5,10 +5,15 @@
 //! stress). `H` is therefore the plastic modulus `d sigma / d eps^p` of a uniaxial test, and the
 //! elastic-plastic tangent there is `E H / (E + H)`.
 //!
+//! With `rate` (Cowper-Symonds, docs/model.md 22) the flow stress is scaled by
+//! `1 + (rate / C)^(1/P)` at the step's effective strain rate `sqrt(2/3 e:e) / dt`, `e` the
+//! deviatoric strain increment.
+//!
 //! History: `[eps_p]`, one number.
 
+use super::rate::{self, CowperSymonds};
 use super::{compliance, dissipation, hooke, lame, rotate, Material, PointReport, StrainStep};
-use rcsph_exchange::tensor::{deviator, j2, trace, Sym6};
+use rcsph_exchange::tensor::{ddot, deviator, j2, trace, Sym6};
 
 /// Parameters after `scale` (see [`super::build`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -19,6 +24,8 @@ pub struct VonMisesParams {
     pub yield_stress: f64,
     /// Plastic modulus H (Pa).
     pub hardening_modulus: f64,
+    /// Strain-rate hardening; `None` is rate-independent (METHOD.md).
+    pub rate: Option<CowperSymonds>,
 }
 
 #[derive(Debug, Clone)]
@@ -28,6 +35,7 @@ pub struct VonMises {
     mu: f64,
     yield_stress: f64,
     hardening: f64,
+    rate: Option<CowperSymonds>,
 }
 
 /// Index of the equivalent plastic strain in the history.
@@ -42,6 +50,7 @@ impl VonMises {
             mu,
             yield_stress: p.yield_stress,
             hardening: p.hardening_modulus,
+            rate: p.rate,
         }
     }
 
@@ -82,13 +91,21 @@ impl Material for VonMises {
             trial[k] += inc[k];
         }
         let q = (3.0 * j2(&trial)).sqrt();
-        let excess = q - self.flow_stress(history);
+        // Without a rate law `k` is 1 and the products below are exact.
+        let k = match self.rate {
+            None => 1.0,
+            Some(_) => {
+                let e = deviator(&step.deps);
+                rate::factor(self.rate, (2.0 / 3.0 * ddot(&e, &e)).sqrt(), step.dt)
+            }
+        };
+        let excess = q - k * self.flow_stress(history);
         if excess <= 0.0 {
             *stress = trial;
             return 0.0;
         }
-        // Radial return: q shrinks by 3 G dgamma while the flow stress grows by H dgamma.
-        let dgamma = excess / (3.0 * self.mu + self.hardening);
+        // Radial return: q shrinks by 3 G dgamma while the flow stress grows by k H dgamma.
+        let dgamma = excess / (3.0 * self.mu + k * self.hardening);
         let shrink = 1.0 - 3.0 * self.mu * dgamma / q;
         let s = deviator(&trial);
         let p = trace(&trial) / 3.0;
@@ -125,6 +142,7 @@ mod tests {
             poisson_ratio: 0.3,
             yield_stress: 366e6,
             hardening_modulus: 2.02e9,
+            rate: None,
         })
     }
 
@@ -134,6 +152,7 @@ mod tests {
             spin: Matrix3::zeros(),
             strain: [0.0; 6],
             dx: 0.01,
+            dt: 1e-6,
         }
     }
 
@@ -182,6 +201,54 @@ mod tests {
             (work - stored - dissipated).abs() < 1e-3 * work,
             "{work} {stored} {dissipated}"
         );
+    }
+
+    /// docs/model.md 22: isochoric extension `[e, -e/2, -e/2]` per step of `dt` has the
+    /// effective strain rate `e / dt`; with Cowper-Symonds (C = 40.4 /s, P = 5) and no hardening
+    /// the stress settles on `q = fy (1 + (rate / C)^(1/P))` (1.4772 fy at 1 /s, 1.3011 at 0.1
+    /// /s); without the law on `fy`, whatever the step's `dt`.
+    #[test]
+    fn cowper_symonds_scales_the_flow_stress_at_the_steps_strain_rate() {
+        let with = |rate: Option<CowperSymonds>| {
+            VonMises::new(&VonMisesParams {
+                density: 7850.0,
+                youngs_modulus: 202e9,
+                poisson_ratio: 0.3,
+                yield_stress: 366e6,
+                hardening_modulus: 0.0,
+                rate,
+            })
+        };
+        let law = Some(CowperSymonds { c: 40.4, p: 5.0 });
+        let e = 1e-6;
+        for (rate, want) in [(1.0, 1.4772256), (0.1, 1.3011090)] {
+            let m = with(law);
+            let (mut s, mut h) = ([0.0; 6], [0.0]);
+            let st = StrainStep {
+                dt: e / rate,
+                ..step([e, -0.5 * e, -0.5 * e, 0.0, 0.0, 0.0])
+            };
+            for _ in 0..20_000 {
+                m.update(&mut s, &mut h, &st);
+            }
+            assert!(h[0] > 0.0);
+            let q = (3.0 * j2(&s)).sqrt();
+            assert!(
+                (q / 366e6 - want).abs() < 1e-6,
+                "rate {rate}: q/fy {}",
+                q / 366e6
+            );
+        }
+        // No law: on fy, and the step's dt changes nothing, to the bit.
+        let (a, b) = (with(None), with(None));
+        let (mut sa, mut ha, mut sb, mut hb) = ([0.0; 6], [0.0], [0.0; 6], [0.0]);
+        let st = step([e, -0.5 * e, -0.5 * e, 3e-7, 0.0, 0.0]);
+        for _ in 0..5000 {
+            a.update(&mut sa, &mut ha, &st);
+            b.update(&mut sb, &mut hb, &StrainStep { dt: 1.0, ..st });
+        }
+        assert_eq!(sa, sb);
+        assert!(((3.0 * j2(&sa)).sqrt() / 366e6 - 1.0).abs() < 1e-12);
     }
 
     #[test]

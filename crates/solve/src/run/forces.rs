@@ -175,6 +175,7 @@ impl Solver {
                                     spin,
                                     strain: *strain,
                                     dx,
+                                    dt,
                                 };
                                 let q = mats[mat[i] as usize].update(stress, hi, &step);
                                 let vol = mass[i] / *rho;

@@ -48,6 +48,8 @@ pub fn steel() -> VonMisesSpec {
         poisson_ratio: 0.3,
         yield_stress: 366e6,
         hardening_modulus: None,
+        cowper_symonds_c: None,
+        cowper_symonds_p: None,
     }
 }
 

@@ -302,6 +302,7 @@ mod tests {
             spin: Matrix3::zeros(),
             strain: [1e-3, -2e-4, -2e-4, 0.0, 0.0, 0.0],
             dx: 0.01,
+            dt: 1e-6,
         };
         // Uniaxial tension: only the axial direction is damaged.
         let mut d = [0.0; 3];

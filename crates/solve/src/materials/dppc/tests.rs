@@ -47,6 +47,7 @@ fn step(deps: Sym6, strain: Sym6) -> StrainStep {
         spin: Matrix3::zeros(),
         strain,
         dx: 0.01,
+        dt: 1e-6,
     }
 }
 
