@@ -157,6 +157,10 @@ mod tests {
     const H: f64 = 2.02e9;
 
     fn bar(axis: [f64; 3]) -> (AxialBar, [f64; 5]) {
+        bar_with(axis, None)
+    }
+
+    fn bar_with(axis: [f64; 3], rate: Option<CowperSymonds>) -> (AxialBar, [f64; 5]) {
         let m = AxialBar::new(
             &VonMisesParams {
                 density: 7850.0,
@@ -164,7 +168,7 @@ mod tests {
                 poisson_ratio: 0.3,
                 yield_stress: FY,
                 hardening_modulus: H,
-                rate: None,
+                rate,
             },
             axis,
         );
@@ -188,19 +192,7 @@ mod tests {
     #[test]
     fn cowper_symonds_scales_the_bars_flow_stress() {
         let law = CowperSymonds { c: 40.4, p: 5.0 };
-        let m = AxialBar::new(
-            &VonMisesParams {
-                density: 7850.0,
-                youngs_modulus: E,
-                poisson_ratio: 0.3,
-                yield_stress: FY,
-                hardening_modulus: H,
-                rate: Some(law),
-            },
-            [0.0, 1.0, 0.0],
-        );
-        let mut h = [0.0; 5];
-        m.init_history(&mut h);
+        let (m, mut h) = bar_with([0.0, 1.0, 0.0], Some(law));
         let mut s = [0.0; 6];
         let de = 1e-6;
         let st = StrainStep {
