@@ -26,6 +26,8 @@ CASES = [
     ("v3.11", 366.0, 3.111, "half the energy"),
     ("v2.2", 366.0, 2.2, "a quarter of the energy"),
     ("cs40.4_5", 366.0, 4.4, "Cowper-Symonds steel, C 40.4 /s, P 5 (P_us static)"),
+    ("dx16.7_base", 366.0, 4.4, "the scene at 16.7 mm"),
+    ("dx16.7_cs40.4_5", 366.0, 4.4, "Cowper-Symonds steel at 16.7 mm"),
 ]
 
 
