@@ -13,7 +13,8 @@
 #   make -C workflows/study composite             12.5 mm with composite D13 bar cells (the reading before 9.19)
 #   make -C workflows/study steel25               25 mm with steel-alone D13 bar cells (as at 16.7 mm and finer)
 #   make -C workflows/study residual              25 mm to 60 ms: fy x1.25, x1.5, v0 3.11, 2.2 m/s, Cowper-Symonds
-#                                                 steel, against Kishi's D1 (residual.py prints the table)
+#                                                 steel; the scene and Cowper-Symonds at 16.7 mm; against
+#                                                 Kishi's D1 (residual.py prints the table)
 #   make -C workflows/study table                 out/table.md from every finished run
 #   make -C workflows/study table EARLIER=F       ... and the rows in F of runs out/ no longer has
 #   make -C workflows/study figures               history overlays, out/*.png, copied to docs/figures/study_*
@@ -84,7 +85,8 @@ rate: $(foreach c,$(RATE_CASES),$(OUT)/$(c)/run/summary.json)
 # What the residual deflection tracks (docs/validation.md, "What the residual deflection
 # tracks"): the 25 mm default to 60 ms with the bars' yield stress x1.25 and x1.5, the impact
 # speed for a half and a quarter of the energy, and the steel rate-dependent (Cowper-Symonds,
-# Jones's mild steel C = 40.4 /s, P = 5; docs/model.md 22); frames every 2 ms. residual.py
+# Jones's mild steel C = 40.4 /s, P = 5; docs/model.md 22), and the scene and the rate law at
+# 16.7 mm; frames every 2 ms. residual.py
 # prints the table against Kishi's D1 for each case's P_us and energy.
 RESID := numerics.dx=0.025 numerics.end_time=0.06 output.frame_every=0.002 output.checkpoint_every=0.01
 # $(call rcase,NAME,SETTINGS)

@@ -18,7 +18,7 @@
 //!
 //! History: `[s, eps_p, d_x, d_y, d_z]`.
 
-use super::rate::{self, CowperSymonds};
+use super::rate::CowperSymonds;
 use super::{Material, PointReport, StrainStep};
 use rcsph_exchange::tensor::Sym6;
 
@@ -118,7 +118,9 @@ impl Material for AxialBar {
             + 2.0 * (e[3] * d[0] * d[1] + e[4] * d[1] * d[2] + e[5] * d[2] * d[0]);
         let trial = s0 + self.youngs_modulus * de;
         // Without a rate law `k` is 1 and the products below are exact.
-        let k = rate::factor(self.rate, de.abs(), step.dt);
+        let k = self
+            .rate
+            .map_or(1.0, |law| law.step_factor(de.abs(), step.dt));
         let excess = trial.abs() - k * self.flow_stress(h);
         let (s, dissipated) = if excess <= 0.0 {
             (trial, 0.0)

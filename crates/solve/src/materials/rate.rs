@@ -9,8 +9,9 @@
 //! is 1.3-1.5 times its static value; Kishi's residual-deflection formula (refdata D1) is fitted
 //! to such beams (docs/validation.md, "What the residual deflection tracks").
 //!
-//! Off (`None`), the factor is exactly 1 and the step's arithmetic is that of the
-//! rate-independent model bit for bit.
+//! Off (`None`), the models take the factor as exactly 1 and the step's arithmetic is that of
+//! the rate-independent model bit for bit. Experimental: at 16.7 mm, where the bars are
+//! steel-alone 3-D particles, it did not give the 25 mm result (docs/model.md 22).
 
 /// Cowper-Symonds parameters: `C` (1/s) and the exponent `P`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -28,13 +29,14 @@ impl CowperSymonds {
             1.0
         }
     }
-}
 
-/// The flow stress factor of `law` at `strain_increment / dt` (1 without a law or a step).
-pub fn factor(law: Option<CowperSymonds>, strain_increment: f64, dt: f64) -> f64 {
-    match law {
-        Some(law) if dt > 0.0 => law.factor(strain_increment / dt),
-        _ => 1.0,
+    /// The factor at the rate `strain_increment / dt` of a step (1 for a step without time).
+    pub fn step_factor(&self, strain_increment: f64, dt: f64) -> f64 {
+        if dt > 0.0 {
+            self.factor(strain_increment / dt)
+        } else {
+            1.0
+        }
     }
 }
 
@@ -43,16 +45,15 @@ mod tests {
     use super::*;
 
     /// Jones's mild steel (C = 40.4 /s, P = 5): 1 + (rate / 40.4)^0.2, here at 40.4 /s (2),
-    /// 1 /s (1.4772) and 0.1 /s (1.3011); no law, no rate or no step leaves the factor 1.
+    /// 1 /s (1.4772) and 0.1 /s (1.3011); no rate or a step without time leaves the factor 1.
     #[test]
     fn the_factor_is_cowper_symonds() {
         let law = CowperSymonds { c: 40.4, p: 5.0 };
         assert!((law.factor(40.4) - 2.0).abs() < 1e-12);
         assert!((law.factor(1.0) - 1.4772).abs() < 1e-4);
         assert!((law.factor(0.1) - 1.3011).abs() < 1e-4);
-        assert_eq!(factor(Some(law), 0.0, 1e-6), 1.0);
-        assert_eq!(factor(Some(law), 1e-3, 0.0), 1.0);
-        assert_eq!(factor(None, 1e-3, 1e-6), 1.0);
-        assert!((factor(Some(law), 1e-6, 1e-6) - 1.4772).abs() < 1e-4);
+        assert_eq!(law.step_factor(0.0, 1e-6), 1.0);
+        assert_eq!(law.step_factor(1e-3, 0.0), 1.0);
+        assert!((law.step_factor(1e-6, 1e-6) - 1.4772).abs() < 1e-4);
     }
 }

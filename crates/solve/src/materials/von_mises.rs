@@ -11,9 +11,9 @@
 //!
 //! History: `[eps_p]`, one number.
 
-use super::rate::{self, CowperSymonds};
+use super::rate::CowperSymonds;
 use super::{compliance, dissipation, hooke, lame, rotate, Material, PointReport, StrainStep};
-use rcsph_exchange::tensor::{ddot, deviator, j2, trace, Sym6};
+use rcsph_exchange::tensor::{deviator, j2, trace, Sym6};
 
 /// Parameters after `scale` (see [`super::build`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -91,14 +91,11 @@ impl Material for VonMises {
             trial[k] += inc[k];
         }
         let q = (3.0 * j2(&trial)).sqrt();
-        // Without a rate law `k` is 1 and the products below are exact.
-        let k = match self.rate {
-            None => 1.0,
-            Some(_) => {
-                let e = deviator(&step.deps);
-                rate::factor(self.rate, (2.0 / 3.0 * ddot(&e, &e)).sqrt(), step.dt)
-            }
-        };
+        // Without a rate law `k` is 1 and the products below are exact. The effective strain
+        // increment `sqrt(2/3 e:e)` is `sqrt(4/3 J2)` of the increment.
+        let k = self.rate.map_or(1.0, |law| {
+            law.step_factor((4.0 / 3.0 * j2(&step.deps)).sqrt(), step.dt)
+        });
         let excess = q - k * self.flow_stress(history);
         if excess <= 0.0 {
             *stress = trial;
