@@ -58,13 +58,16 @@ pub fn compare(runs: &[PathBuf], fig: &Path) -> Result<PathBuf> {
         if !r.is_dir() {
             return Err(PostError::input(r, "run directory does not exist"));
         }
-        histories.push(History::read(&r.join(rundir::HISTORY))?);
+        histories.push((
+            History::read(&r.join(rundir::HISTORY))?,
+            history::step_peak_force(r)?,
+        ));
     }
     let labels = run_labels(runs);
     let curves: Vec<Curve> = histories
         .iter()
         .zip(&labels)
-        .map(|(h, l)| Curve {
+        .map(|((h, _), l)| Curve {
             label: l.clone(),
             x: h.time().iter().map(|t| t * 1e3).collect(),
             y: h.column(col::MIDSPAN).iter().map(|d| d * 1e3).collect(),
@@ -81,8 +84,8 @@ pub fn compare(runs: &[PathBuf], fig: &Path) -> Result<PathBuf> {
         &curves,
     )?;
     let mut csv = format!("{}\n", history::PEAKS_CSV_HEADER);
-    for (h, l) in histories.iter().zip(&labels) {
-        csv += &history::peaks_csv_row(l, &Peaks::of(h));
+    for ((h, step_peak), l) in histories.iter().zip(&labels) {
+        csv += &history::peaks_csv_row(l, &Peaks::of(h).with_step_peak_force(*step_peak));
         csv.push('\n');
     }
     let csv_path = fig.with_extension("csv");

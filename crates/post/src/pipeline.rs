@@ -220,7 +220,7 @@ pub fn post_run(root: &Path, opts: &PostOptions) -> Result<PostReport> {
     report.files.push(vtk_dir.join("materials.csv"));
 
     // Crack maps at the frame nearest the peak deflection, and at the last frame.
-    let peaks = Peaks::of(&run.history);
+    let peaks = Peaks::of(&run.history).with_step_peak_force(run.step_peak_force);
     let times: Vec<f64> = infos.iter().map(|i| i.time).collect();
     let crack_dir = run.root.join("cracks");
     create_dir(&crack_dir)?;

@@ -23,6 +23,8 @@ pub struct RunDir {
     pub frames: Vec<PathBuf>,
     /// The file number of `frames[0]`: 0, or later in a directory a restart wrote.
     pub first_frame: usize,
+    /// The solver's peak impact force over every step (`summary.json`), once the run is done.
+    pub step_peak_force: Option<f64>,
 }
 
 impl RunDir {
@@ -43,6 +45,7 @@ impl RunDir {
             history,
             frames,
             first_frame,
+            step_peak_force: crate::history::step_peak_force(root)?,
         })
     }
 

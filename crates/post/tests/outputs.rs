@@ -219,6 +219,10 @@ fn compare_overlays_runs_and_tabulates_peaks() {
         std::fs::create_dir_all(run).unwrap();
         std::fs::write(run.join("history.csv"), history_text(scale)).unwrap();
     }
+    // The solver's every-step peak force: above the fine run's rows' peak (a spike between two
+    // rows) it is the one tabulated, below the coarse run's it changes nothing.
+    std::fs::write(a.join("summary.json"), r#"{"peak_impact_force_n": 100e3}"#).unwrap();
+    std::fs::write(b.join("summary.json"), r#"{"peak_impact_force_n": 400e3}"#).unwrap();
     let fig = dir.path().join("figs/cmp.png");
     run_ok(&[
         "compare",
@@ -246,8 +250,20 @@ fn compare_overlays_runs_and_tabulates_peaks() {
         assert!((v(1) - 30.0 * s).abs() < 1e-9, "{csv}");
         assert!((v(2) - 4.2).abs() < 1e-9, "{csv}");
         assert!((v(3) - 12.0 * s).abs() < 1e-9, "{csv}");
-        assert!((v(4) - 250.0 * s).abs() < 1e-9, "{csv}");
+        let force = if name == "fine" { 400.0 } else { 250.0 * s };
+        assert!((v(4) - force).abs() < 1e-9, "{csv}");
     }
+    // A summary that is not JSON is refused, naming it.
+    std::fs::write(b.join("summary.json"), "{peak").unwrap();
+    let o = post(&[
+        "compare",
+        a.to_str().unwrap(),
+        b.to_str().unwrap(),
+        "-o",
+        fig.to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("summary.json"), "{}", stderr(&o));
 }
 
 /// `rcsph-post sections`: the CSV's forces are the hand sums of the frame's sigma_xx over the
