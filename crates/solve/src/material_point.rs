@@ -64,6 +64,8 @@ struct SegmentFile {
     free: Vec<String>,
     #[serde(default)]
     rotation: [f64; 3],
+    #[serde(default)]
+    duration: f64,
 }
 
 /// One leg of a path: `steps` equal steps that together add `strain` (the prescribed
@@ -74,6 +76,10 @@ pub struct Segment {
     pub strain: Sym6,
     pub free: [bool; 6],
     pub rotation: [f64; 3],
+    /// The segment's time (s), so each step lasts `duration / steps`: what a rate law
+    /// (Cowper-Symonds, docs/model.md 22) reads its rate from. 0: a path without time, on which
+    /// a rate law sees no rate (factor 1).
+    pub duration: f64,
 }
 
 impl Segment {
@@ -84,6 +90,7 @@ impl Segment {
             strain,
             free: [false; 6],
             rotation: [0.0; 3],
+            duration: 0.0,
         }
     }
     /// Uniaxial stress along x: `eps_xx` prescribed, every other stress component zero.
@@ -93,7 +100,13 @@ impl Segment {
             strain: [eps_xx, 0.0, 0.0, 0.0, 0.0, 0.0],
             free: [false, true, true, true, true, true],
             rotation: [0.0; 3],
+            duration: 0.0,
         }
+    }
+    /// The same path taken over `duration` seconds.
+    pub fn over(mut self, duration: f64) -> Self {
+        self.duration = duration;
+        self
     }
 }
 
@@ -141,6 +154,8 @@ pub struct Point {
     pub dx: f64,
     pub dissipated: f64,
     pub step: usize,
+    /// The time a step lasts (s), set by each segment; 0 on a path without time.
+    pub dt: f64,
     /// Scale of stress for the mixed-control tolerance (Pa).
     stress_scale: f64,
     /// Free-component increments of the last mixed step: the next step's first guess.
@@ -159,6 +174,7 @@ impl Point {
             dx,
             dissipated: 0.0,
             step: 0,
+            dt: 0.0,
             stress_scale,
             guess: [0.0; 6],
         }
@@ -193,8 +209,8 @@ impl Point {
             spin: *spin,
             strain,
             dx: self.dx,
-            // A strain path has no time: a rate law sees no rate (factor 1).
-            dt: 0.0,
+            // 0 on a path without time: a rate law then sees no rate (factor 1).
+            dt: self.dt,
         };
         let d = self.material.update(&mut stress, &mut history, &step);
         (stress, history, strain, d)
@@ -297,6 +313,7 @@ impl Point {
         let n = seg.steps as f64;
         let deps = seg.strain.map(|v| v / n);
         let spin = spin_of(seg.rotation.map(|v| v / n));
+        self.dt = seg.duration / n;
         for _ in 0..seg.steps {
             self.mixed_step(&deps, &seg.free, &spin)?;
             rows.push(self.row());
@@ -380,6 +397,12 @@ pub fn load(path: &Path) -> Result<Config> {
         if s.steps == 0 {
             bail!("{file}: key `segment[{i}].steps` = 0: expected an integer >= 1");
         }
+        if !(s.duration.is_finite() && s.duration >= 0.0) {
+            bail!(
+                "{file}: key `segment[{i}].duration` = {}: expected a finite time >= 0 in seconds (0: no time)",
+                s.duration
+            );
+        }
         for (k, v) in s.strain.iter().chain(&s.rotation).enumerate() {
             if !v.is_finite() {
                 let key = if k < 6 { "strain" } else { "rotation" };
@@ -398,6 +421,7 @@ pub fn load(path: &Path) -> Result<Config> {
             strain: s.strain,
             free,
             rotation: s.rotation,
+            duration: s.duration,
         });
     }
     let output = match raw.output {

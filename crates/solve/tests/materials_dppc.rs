@@ -285,6 +285,7 @@ fn biaxial_tension_cracks_and_softens() {
         strain: [1.2 * eps_crc, 1.2 * eps_crc, 0.0, 0.0, 0.0, 0.0],
         free: [false, false, true, true, true, true],
         rotation: [0.0; 3],
+        duration: 0.0,
     };
     for reading in [TensionDamage::Orthotropic, TensionDamage::Crack] {
         let model = switches(true, true, reading);

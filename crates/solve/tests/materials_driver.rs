@@ -126,6 +126,62 @@ free = ["yy", "zz"]
     );
 }
 
+/// A segment's `duration` gives its steps a time, and a Cowper-Symonds steel its rate: uniaxial
+/// tension at 1 and 0.1 /s, perfectly plastic, flows on `fy (1 + (rate / C)^(1/P))` = 1.4772 and
+/// 1.3011 `fy` (C 40.4 /s, P 5) within 1e-6, as the scene's steel does in a run
+/// (docs/model.md 22); without `duration` the same path flows on `fy`.
+#[test]
+fn a_segments_duration_gives_a_rate_law_its_rate() {
+    let dir = tempfile::tempdir().unwrap();
+    let flow = |duration: Option<f64>| {
+        let toml = dir.path().join("cs.toml");
+        let time = duration.map_or(String::new(), |d| format!("duration = {d:e}"));
+        std::fs::write(
+            &toml,
+            format!(
+                r#"
+[material]
+model = "von_mises"
+density = 7850.0
+youngs_modulus = 202e9
+poisson_ratio = 0.3
+yield_stress = 366e6
+hardening_modulus = 0.0
+cowper_symonds_c = 40.4
+cowper_symonds_p = 5.0
+
+[[segment]]
+steps = 400
+strain = [2e-2, 0, 0, 0, 0, 0]
+free = ["yy", "zz"]
+{time}
+"#
+            ),
+        )
+        .unwrap();
+        run(&toml).unwrap();
+        let text = std::fs::read_to_string(dir.path().join("cs.csv")).unwrap();
+        let last: Vec<f64> = text
+            .lines()
+            .last()
+            .unwrap()
+            .split(',')
+            .map(|v| v.parse().unwrap())
+            .collect();
+        last[7] / 366e6
+    };
+    let law = |rate: f64| 1.0 + (rate / 40.4f64).powf(1.0 / 5.0);
+    for rate in [1.0, 0.1] {
+        let k = flow(Some(2e-2 / rate));
+        assert!(
+            (k - law(rate)).abs() < 1e-6,
+            "at {rate} /s: {k} fy, want {}",
+            law(rate)
+        );
+    }
+    assert!((flow(None) - 1.0).abs() < 1e-9);
+}
+
 fn error_of(body: &str) -> String {
     let dir = tempfile::tempdir().unwrap();
     let toml = dir.path().join("bad.toml");
@@ -169,6 +225,11 @@ fn bad_input_names_file_key_and_value() {
     assert!(e.contains("`dx`") && e.contains("-1"), "{e}");
     let e = error_of(CONCRETE);
     assert!(e.contains("segment"), "{e}");
+    let e = error_of(&format!("{CONCRETE}{seg}duration = -1e-3\n"));
+    assert!(
+        e.contains("segment[0].duration") && e.contains("-0.001"),
+        "{e}"
+    );
     let e = error_of(&format!("{CONCRETE}\n[model]\ncap = 3\n{seg}"));
     assert!(e.contains("cap"), "{e}");
 }

@@ -22,6 +22,7 @@ fn rotation_error(spec: &MaterialSpec, pre: Sym6, theta: [f64; 3], n: usize) -> 
         strain: [0.0; 6],
         free: [false; 6],
         rotation: theta,
+        duration: 0.0,
     };
     p.run_segment(&seg, &mut rows).unwrap();
     let r = Rotation3::from_scaled_axis(Vector3::from(theta)).into_inner();
@@ -73,6 +74,7 @@ fn spinning_an_unstressed_particle_creates_no_stress() {
                 strain: [0.0; 6],
                 free: [false; 6],
                 rotation: [1.0, 2.0, -0.5],
+                duration: 0.0,
             },
             &mut rows,
         )

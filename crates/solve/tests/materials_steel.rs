@@ -80,12 +80,14 @@ fn rotated_multiaxial_path_returns_to_the_j2_surface() {
             strain: [4e-3, -1e-3, 2e-3, 3e-3, -2e-3, 1e-3],
             free: [false; 6],
             rotation: [0.3, -0.5, 0.8],
+            duration: 0.0,
         },
         Segment {
             steps: 300,
             strain: [-6e-3, 3e-3, 0.0, -1e-3, 4e-3, 2e-3],
             free: [false; 6],
             rotation: [-0.7, 0.2, 0.4],
+            duration: 0.0,
         },
     ];
     for s in &segs {
