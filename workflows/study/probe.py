@@ -21,9 +21,11 @@ K2000 section (150 x 250 mm) unless given.
                                    largest mean pressure -I1/3 against the compressive strength SC
   probe.py overstrength RUN        concrete particles whose largest principal stress exceeds st:
                                    how many, how many cracked, the largest, their median damage
-  probe.py bars RUN DX             along the first bottom bar from mid-span: the spacing to the
-                                   next bar particle (in dx), sigma_xx of the cell and its plastic
-                                   strain, every frame (pairing shows as alternating spacings)
+  probe.py bars RUN DX             along the first bottom bar from mid-span: the gap between the
+                                   mid-span particle and its mirror ghost (in dx; half models),
+                                   then the spacing to the next bar particle (in dx), sigma_xx of
+                                   the cell and its plastic strain, every frame (pairing shows as
+                                   alternating spacings, a bar parting at mid-span as the mirror gap)
   probe.py pairs RUN DX [ETA] [EPS] [FORM]
                                    the force that the SPH pair sums carry across the planes
                                    between particle columns (x < 0.25 m): the bottom's (z < 0.1 m)
@@ -170,8 +172,12 @@ def bars(run, dx, rows=14):
         p = x0 + d["displacement"]
         gap = np.linalg.norm(np.diff(p[ids], axis=0), axis=1) / dx
         sxx = d["stress"].reshape(-1, 9)[ids, 0] / 1e6
-        print(name, " ".join("%.2f(%.0f,%.4f)" % (gap[k], sxx[k], d["plastic_strain"][ids[k]])
-                             for k in range(min(rows, len(gap)))))
+        # The mid-span particle's gap to its mirror ghost across x = 0 (2 x / dx): where a bar
+        # parts at the symmetry plane, none of the spacings between real particles shows it.
+        mirror = 2.0 * p[ids[0], 0] / dx
+        print(name, "mirror %.2f |" % mirror,
+              " ".join("%.2f(%.0f,%.4f)" % (gap[k], sxx[k], d["plastic_strain"][ids[k]])
+                       for k in range(min(rows, len(gap)))))
 
 
 def kernel(r, h):

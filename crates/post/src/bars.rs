@@ -11,6 +11,13 @@
 //!   short, long (docs/model.md 9.13, 9.20), where a bar that merely stretches reads the same
 //!   spacing along a length of a few particles.
 //!
+//! A line that ends at the mid-span plane x = 0 of a half or quarter model (its first particle
+//! starts within one spacing of it, none before it) continues in its mirror image: the first
+//! spacing is then the one to the mirror ghost, `2 x / dx` of the first particle, also given on
+//! its own as `mirror_gap`. A bar that parts at mid-span in a half model parts there, and no
+//! spacing between real particles shows it (the 16.7 mm Cowper-Symonds beam of
+//! docs/validation.md, "What the residual deflection tracks").
+//!
 //! Why: neither shows in the stresses or the deflection. A paired-up bar still carries its
 //! force through the pairs for a while, and the artificial stress that stops the pairing does
 //! work of its own (docs/model.md 9.20); this is the reading that says whether a run's bars
@@ -31,6 +38,9 @@ pub struct BarLine {
     pub min_spacing: f64,
     pub max_spacing: f64,
     pub pairing: f64,
+    /// The first particle's distance to its mirror image across x = 0, for a line that ends
+    /// there; none for a line that crosses mid-span (a full model).
+    pub mirror_gap: Option<f64>,
 }
 
 /// Two particles are on the same line when their initial y and z differ by less than this many
@@ -63,13 +73,18 @@ pub fn bar_lines(frame: &Frame) -> std::result::Result<Vec<BarLine>, String> {
             continue;
         }
         members.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let spacings: Vec<f64> = members
-            .windows(2)
-            .map(|w| {
+        // Beam axes put mid-span at x = 0 (METHOD.md 0), so a line whose first particle starts
+        // within a spacing of it, on its positive side, was cut there by the half model's plane.
+        let (x_first, first) = members[0];
+        let mirror_gap =
+            (x_first >= 0.0 && x_first < dx).then(|| 2.0 * frame.position[first][0].abs() / dx);
+        let spacings: Vec<f64> = mirror_gap
+            .into_iter()
+            .chain(members.windows(2).map(|w| {
                 let (a, b) = (frame.position[w[0].1], frame.position[w[1].1]);
                 let d2: f64 = (0..3).map(|k| (b[k] - a[k]).powi(2)).sum();
                 d2.sqrt() / dx
-            })
+            }))
             .collect();
         let n = members.len() as f64;
         let mean = |k: usize| {
@@ -90,20 +105,24 @@ pub fn bar_lines(frame: &Frame) -> std::result::Result<Vec<BarLine>, String> {
                 .windows(2)
                 .map(|w| (w[1] - w[0]).abs())
                 .fold(0.0, f64::max),
+            mirror_gap,
         });
     }
     Ok(out)
 }
 
-pub const CSV_HEADER: &str = "time_s,y_m,z_m,particles,min_spacing_dx,max_spacing_dx,pairing_dx";
+pub const CSV_HEADER: &str =
+    "time_s,y_m,z_m,particles,min_spacing_dx,max_spacing_dx,pairing_dx,mirror_gap_dx";
 
-/// The CSV of `rows`, one line per bar line and frame.
+/// The CSV of `rows`, one line per bar line and frame; `mirror_gap_dx` is empty for a line that
+/// does not end at a mirror plane.
 pub fn to_csv(rows: &[BarLine]) -> String {
     let mut out = format!("{CSV_HEADER}\n");
     for r in rows {
+        let mirror = r.mirror_gap.map_or(String::new(), |g| g.to_string());
         let _ = writeln!(
             out,
-            "{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{mirror}",
             r.time, r.y, r.z, r.particles, r.min_spacing, r.max_spacing, r.pairing
         );
     }
@@ -163,6 +182,46 @@ mod tests {
         assert!((even.max_spacing - 1.01).abs() < 1e-12, "{even:?}");
         assert!(even.pairing < 1e-12, "{even:?}");
         assert_eq!(paired.time, 0.004);
+    }
+
+    /// A half model's bar line (starting at dx / 2 from the mid-span plane) whose first particle
+    /// has moved 0.6 dx away from the plane with its neighbours spaced evenly: the gap is the
+    /// one to the mirror ghost, 2.2 dx; the same line shifted to cross x = 0 (a full model)
+    /// has no mirror and reads its real spacings only.
+    #[test]
+    fn a_bar_parting_at_the_mirror_plane_reads_its_gap_to_the_ghost() {
+        let dx = 0.01;
+        let line = |x0_first: f64, shift: f64| {
+            let mut f = frame();
+            f.position.clear();
+            f.displacement.clear();
+            f.tag.clear();
+            for i in 0..10 {
+                let x0 = x0_first + i as f64 * dx;
+                // Concrete below the bar on the same columns keeps the lattice spacing readable.
+                f.position.push([x0, 0.0, 0.0]);
+                f.displacement.push([0.0; 3]);
+                f.tag.push(Tag::Concrete as u8);
+                f.position.push([x0 + shift, 0.0, 0.02]);
+                f.displacement.push([shift, 0.0, 0.0]);
+                f.tag.push(Tag::MainBar as u8);
+            }
+            bar_lines(&f).unwrap()[0]
+        };
+        let half = line(0.5 * dx, 0.6 * dx);
+        let gap = half.mirror_gap.unwrap();
+        assert!((gap - 2.2).abs() < 1e-12, "{half:?}");
+        assert!((half.max_spacing - 2.2).abs() < 1e-12, "{half:?}");
+        assert!((half.min_spacing - 1.0).abs() < 1e-12, "{half:?}");
+        assert!((half.pairing - 1.2).abs() < 1e-12, "{half:?}");
+        let full = line(-4.5 * dx, 0.6 * dx);
+        assert_eq!(full.mirror_gap, None);
+        assert!((full.max_spacing - 1.0).abs() < 1e-12, "{full:?}");
+        assert!(full.pairing < 1e-12, "{full:?}");
+        let csv = to_csv(&[half, full]);
+        let rows: Vec<&str> = csv.lines().collect();
+        assert!(rows[1].ends_with(&format!(",{gap}")), "{csv}");
+        assert!(rows[2].ends_with(','), "{csv}");
     }
 
     #[test]

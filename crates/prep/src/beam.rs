@@ -13,7 +13,7 @@
 use crate::draft::Draft;
 use crate::lattice::{self, bar_section};
 use crate::rebar::{self, Leg, Rebar, RebarKind};
-use rcsph_exchange::scene::{Beam, SceneError};
+use rcsph_exchange::scene::{Beam, MaterialSpec, SceneError};
 use rcsph_exchange::{Scene, Tag};
 
 pub struct Built {
@@ -24,6 +24,20 @@ pub struct Built {
 }
 
 const NO_LINK: u32 = u32::MAX;
+
+/// The note for a main bar one steel-alone particle across whose steel has a Cowper-Symonds
+/// law: the one case in which that option is known to fail (docs/model.md 22).
+fn rate_law_on_a_thin_bar(spec: &MaterialSpec, across: usize, alone: bool) -> Option<String> {
+    let MaterialSpec::VonMises(v) = spec else {
+        return None;
+    };
+    (v.cowper_symonds_c.is_some() && across == 1 && alone).then(|| {
+        "a Cowper-Symonds rate law on a bar one steel-alone particle across: the K2000 half \
+         model's bars of this kind parted at mid-span with it at dx = 16.7 mm (docs/model.md 22, \
+         an experimental option); check the bars with `rcsph-post bars` (mirror_gap_dx)"
+            .to_string()
+    })
+}
 
 pub fn build(b: &Beam, scene: &Scene, draft: &mut Draft, label: &str) -> Result<Built, SceneError> {
     let dx = scene.numerics.dx;
@@ -75,13 +89,11 @@ pub fn build(b: &Beam, scene: &Scene, draft: &mut Draft, label: &str) -> Result<
         }
         let spec = &scene.materials[&bar.material];
         let f = rebar::scale(bar.diameter, sec.len(), dx);
-        let inst = draft.own_instance(
-            &bar.material,
-            spec,
-            f,
-            rebar::matrix(f, scene.model.steel_cell_fraction, &b.material),
-            Some(rebar::axis(0)),
-        );
+        let matrix = rebar::matrix(f, scene.model.steel_cell_fraction, &b.material);
+        if let Some(n) = rate_law_on_a_thin_bar(spec, sec.len(), matrix.is_none()) {
+            notes.push(format!("beam.bars[{i}] ({}): {n}", bar.material));
+        }
+        let inst = draft.own_instance(&bar.material, spec, f, matrix, Some(rebar::axis(0)));
         for ix in 0..nx {
             for &(iy, iz) in &sec {
                 mat[idx(ix, iy, iz)] = inst;
