@@ -85,38 +85,36 @@ fn example_paths_run_and_show_their_physics() {
     }
 }
 
-#[test]
-fn run_writes_the_csv_next_to_the_toml_by_default() {
-    let dir = tempfile::tempdir().unwrap();
-    let toml = dir.path().join("steel.toml");
-    std::fs::write(
-        &toml,
-        r#"
+/// K2000's steel as a driver's `[material]` (hardening E / 100 unless more keys follow).
+const STEEL: &str = r#"
 [material]
 model = "von_mises"
 density = 7850.0
 youngs_modulus = 202e9
 poisson_ratio = 0.3
 yield_stress = 366e6
+"#;
 
-[[segment]]
-steps = 10
-strain = [4e-3, 0, 0, 0, 0, 0]
-free = ["yy", "zz"]
-"#,
-    )
-    .unwrap();
-    run(&toml).unwrap();
-    let text = std::fs::read_to_string(dir.path().join("steel.csv")).unwrap();
-    assert_eq!(text.lines().count(), 12);
+/// Writes `toml` (a file `NAME.toml` in `dir`), runs the driver on it and returns the last row
+/// of the CSV it writes next to it by default, and the CSV's line count.
+fn run_and_read_last_row(dir: &Path, name: &str, toml: &str) -> (Vec<f64>, usize) {
+    let path = dir.join(format!("{name}.toml"));
+    std::fs::write(&path, toml).unwrap();
+    run(&path).unwrap();
+    let text = std::fs::read_to_string(dir.join(format!("{name}.csv"))).unwrap();
+    let last = text.lines().last().unwrap();
+    let row = last.split(',').map(|v| v.parse().unwrap()).collect();
+    (row, text.lines().count())
+}
+
+#[test]
+fn run_writes_the_csv_next_to_the_toml_by_default() {
+    let dir = tempfile::tempdir().unwrap();
+    let seg =
+        "\n[[segment]]\nsteps = 10\nstrain = [4e-3, 0, 0, 0, 0, 0]\nfree = [\"yy\", \"zz\"]\n";
+    let (last, lines) = run_and_read_last_row(dir.path(), "steel", &format!("{STEEL}{seg}"));
+    assert_eq!(lines, 12);
     // Past yield (fy/E = 1.8e-3) the last row's stress is fy + tangent x (eps - fy/E).
-    let last: Vec<f64> = text
-        .lines()
-        .last()
-        .unwrap()
-        .split(',')
-        .map(|v| v.parse().unwrap())
-        .collect();
     let (e, h) = (202e9, 202e9 / 100.0);
     let want = 366e6 + e * h / (e + h) * (4e-3 - 366e6 / e);
     assert!(
@@ -133,41 +131,13 @@ free = ["yy", "zz"]
 #[test]
 fn a_segments_duration_gives_a_rate_law_its_rate() {
     let dir = tempfile::tempdir().unwrap();
+    let law_keys = "hardening_modulus = 0.0\ncowper_symonds_c = 40.4\ncowper_symonds_p = 5.0\n";
     let flow = |duration: Option<f64>| {
-        let toml = dir.path().join("cs.toml");
-        let time = duration.map_or(String::new(), |d| format!("duration = {d:e}"));
-        std::fs::write(
-            &toml,
-            format!(
-                r#"
-[material]
-model = "von_mises"
-density = 7850.0
-youngs_modulus = 202e9
-poisson_ratio = 0.3
-yield_stress = 366e6
-hardening_modulus = 0.0
-cowper_symonds_c = 40.4
-cowper_symonds_p = 5.0
-
-[[segment]]
-steps = 400
-strain = [2e-2, 0, 0, 0, 0, 0]
-free = ["yy", "zz"]
-{time}
-"#
-            ),
-        )
-        .unwrap();
-        run(&toml).unwrap();
-        let text = std::fs::read_to_string(dir.path().join("cs.csv")).unwrap();
-        let last: Vec<f64> = text
-            .lines()
-            .last()
-            .unwrap()
-            .split(',')
-            .map(|v| v.parse().unwrap())
-            .collect();
+        let time = duration.map_or(String::new(), |d| format!("duration = {d:e}\n"));
+        let seg = format!(
+            "\n[[segment]]\nsteps = 400\nstrain = [2e-2, 0, 0, 0, 0, 0]\nfree = [\"yy\", \"zz\"]\n{time}"
+        );
+        let (last, _) = run_and_read_last_row(dir.path(), "cs", &format!("{STEEL}{law_keys}{seg}"));
         last[7] / 366e6
     };
     let law = |rate: f64| 1.0 + (rate / 40.4f64).powf(1.0 / 5.0);
