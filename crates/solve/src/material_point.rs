@@ -103,11 +103,6 @@ impl Segment {
             duration: 0.0,
         }
     }
-    /// The same path taken over `duration` seconds.
-    pub fn over(mut self, duration: f64) -> Self {
-        self.duration = duration;
-        self
-    }
 }
 
 /// A driver input, read by [`load`].
