@@ -108,7 +108,7 @@ $(eval $(call rcase,cs40.4_5,materials.steel.cowper_symonds_c=40.4 materials.ste
 $(eval $(call rcase,dx16.7_base,numerics.dx=0.0166666666666667))
 $(eval $(call rcase,dx16.7_cs40.4_5,numerics.dx=0.0166666666666667 materials.steel.cowper_symonds_c=40.4 materials.steel.cowper_symonds_p=5))
 residual: $(foreach c,$(RESID_CASES),$(OUT)/residual_$(c)/run/summary.json)
-	python3 residual.py $(OUT)
+	python3 residual.py $(OUT) $(BIN)/rcsph-solve
 
 # 12.5 mm with the D13 bars as composite cells (steel fraction 0.85), the reading before
 # docs/model.md 9.19: the run of docs/tradeoffs.md, "12.5 mm with the fixed crack".

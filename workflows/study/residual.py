@@ -5,30 +5,40 @@ the residual relative to the supports (mean of `relative_disp_m` from 54 ms to t
 D1 `0.42 E / P_us` for the case's bar yield stress and impact energy (the full beam's; P_us of
 the assumed section of docs/validation.md, "Estimates"), their ratio, `E / (P_us residual)`
 (Kishi: 1 / 0.42 = 2.38), the mean support reaction from 10 ms to the peak and the artificial
-stress's work.
+stress's work. Each case's bar yield stress, impactor mass and speed are read from the scene
+its run was made from (`rcsph-solve scene` on the run's first checkpoint).
 
-  residual.py OUT
+  residual.py OUT [RCSPH_SOLVE]     (default: the workspace's target/release/rcsph-solve)
 """
 import csv
+import glob
 import math
 import os
+import subprocess
 import sys
+import tomllib
 
 # 2 D13 bottom bars, f'c 31.68 MPa, b 150 mm, d 210 mm, span 2000 mm (docs/validation.md).
 AS = 2 * math.pi / 4 * 13**2
 FC, B, D, L = 31.68, 150.0, 210.0, 2000.0
-MASS = 300.0
-# name, bar yield stress (MPa), impact speed (m/s), what else differs
+# name, what differs
 CASES = [
-    ("base", 366.0, 4.4, "the scene (fy 366 MPa, 4.4 m/s)"),
-    ("fy1.25", 457.5, 4.4, "fy x 1.25"),
-    ("fy1.5", 549.0, 4.4, "fy x 1.5"),
-    ("v3.11", 366.0, 3.111, "half the energy"),
-    ("v2.2", 366.0, 2.2, "a quarter of the energy"),
-    ("cs40.4_5", 366.0, 4.4, "Cowper-Symonds steel, C 40.4 /s, P 5 (P_us static)"),
-    ("dx16.7_base", 366.0, 4.4, "the scene at 16.7 mm"),
-    ("dx16.7_cs40.4_5", 366.0, 4.4, "Cowper-Symonds steel at 16.7 mm"),
+    ("base", "the scene (fy 366 MPa, 4.4 m/s)"),
+    ("fy1.25", "fy x 1.25"),
+    ("fy1.5", "fy x 1.5"),
+    ("v3.11", "half the energy"),
+    ("v2.2", "a quarter of the energy"),
+    ("cs40.4_5", "Cowper-Symonds steel, C 40.4 /s, P 5 (P_us static)"),
+    ("dx16.7_base", "the scene at 16.7 mm"),
+    ("dx16.7_cs40.4_5", "Cowper-Symonds steel at 16.7 mm"),
 ]
+
+
+def scene_of(run, solve):
+    """The scene the run was made from: `rcsph-solve scene` on its first checkpoint."""
+    first = sorted(glob.glob(os.path.join(run, "checkpoints", "ckpt_*.bin")))[0]
+    text = subprocess.run([solve, "scene", first], check=True, capture_output=True, text=True).stdout
+    return tomllib.loads(text)
 
 
 def p_us(fy):
@@ -38,23 +48,27 @@ def p_us(fy):
     return 4 * t * (D - a / 2) / L / 1e3
 
 
-def main(out):
+def main(out, solve):
     print("| case | fy (MPa) | v0 (m/s) | E (J, full beam) | P_us (kN) | peak (mm) | time to peak (ms) "
           "| residual, relative to the supports, mean 54-60 ms (mm) | D1 = 0.42 E / P_us (mm) "
           "| residual / D1 | E / (P_us residual) | support reaction, mean 10 ms to peak (kN, half model) "
           "| artificial stress work (J, share of input) |")
     print("|" + "---|" * 13)
-    for name, fy, v, what in CASES:
+    for name, what in CASES:
         run = os.path.join(out, "residual_" + name, "run")
         if not os.path.exists(os.path.join(run, "summary.json")):
             continue
+        sc = scene_of(run, solve)
+        bar = sc["beam"]["bars"][0]["material"]
+        fy = sc["materials"][bar]["yield_stress"] / 1e6
+        mass, v = sc["impactor"]["mass"], sc["impactor"]["velocity"]
         rows = list(csv.DictReader(open(os.path.join(run, "history.csv"))))
         t = [float(r["time_s"]) for r in rows]
         mid = [float(r["midspan_disp_m"]) for r in rows]
         k = max(range(len(rows)), key=lambda i: mid[i])
         tail = [float(r["relative_disp_m"]) for r, ti in zip(rows, t) if ti >= 0.054]
         res = 1e3 * sum(tail) / len(tail)
-        e = 0.5 * MASS * v * v
+        e = 0.5 * mass * v * v
         p = p_us(fy)
         d1 = 0.42 * e / p
         reaction = [float(r["support_force_n"]) for r, ti in zip(rows, t) if 0.01 <= ti <= t[k]]
@@ -65,4 +79,6 @@ def main(out):
 
 
 if __name__ == "__main__":
-    main(sys.argv[1])
+    here = os.path.dirname(os.path.abspath(__file__))
+    default = os.path.join(here, "..", "..", "target", "release", "rcsph-solve")
+    main(sys.argv[1], sys.argv[2] if len(sys.argv) > 2 else default)

@@ -122,6 +122,25 @@ pub fn decode<T: DeserializeOwned>(
     bytes: &[u8],
     path: &Path,
 ) -> Result<T, CodecError> {
+    let (_, payload) = checked_payload(bytes, path, &[kind], kind.describe())?;
+    let (value, used) = decode_prefix(payload, path)?;
+    if used != payload.len() {
+        return Err(CodecError::Decode {
+            path: path.to_path_buf(),
+            message: format!("{} trailing bytes after the payload", payload.len() - used),
+        });
+    }
+    Ok(value)
+}
+
+/// The payload of `bytes` once its magic, kind (one of `kinds`, `expected` naming them),
+/// version, length and checksum are checked, with the kind found.
+fn checked_payload<'a>(
+    bytes: &'a [u8],
+    path: &Path,
+    kinds: &[FileKind],
+    expected: &'static str,
+) -> Result<(FileKind, &'a [u8]), CodecError> {
     let path_buf = || path.to_path_buf();
     if bytes.len() < HEADER_LEN || &bytes[..6] != MAGIC {
         if bytes.len() >= 6 && &bytes[..6] == MAGIC {
@@ -133,20 +152,20 @@ pub fn decode<T: DeserializeOwned>(
         }
         return Err(CodecError::NotRcsph {
             path: path_buf(),
-            expected: kind.describe(),
+            expected,
         });
     }
     let found_kind = FileKind::from_byte(bytes[6]);
-    if found_kind != Some(kind) {
+    let Some(kind) = found_kind.filter(|k| kinds.contains(k)) else {
         return Err(CodecError::WrongKind {
             path: path_buf(),
             found: found_kind.map_or_else(
                 || format!("file of unknown kind {}", bytes[6]),
                 |k| k.describe().to_string(),
             ),
-            expected: kind.describe(),
+            expected,
         });
-    }
+    };
     let version = u32::from_le_bytes(bytes[8..12].try_into().unwrap());
     if version != FORMAT_VERSION {
         return Err(CodecError::Version {
@@ -173,18 +192,36 @@ pub fn decode<T: DeserializeOwned>(
             computed,
         });
     }
-    let (value, used) =
-        bincode::serde::decode_from_slice(payload, config()).map_err(|e| CodecError::Decode {
-            path: path_buf(),
-            message: e.to_string(),
-        })?;
-    if used != payload.len() {
-        return Err(CodecError::Decode {
-            path: path_buf(),
-            message: format!("{} trailing bytes after the payload", payload.len() - used),
-        });
-    }
-    Ok(value)
+    Ok((kind, payload))
+}
+
+/// Decodes a value from the start of `payload`; returns it and the bytes it took.
+fn decode_prefix<T: DeserializeOwned>(
+    payload: &[u8],
+    path: &Path,
+) -> Result<(T, usize), CodecError> {
+    bincode::serde::decode_from_slice(payload, config()).map_err(|e| CodecError::Decode {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })
+}
+
+/// The scene embedded in a particle set or a checkpoint, as the TOML text it is stored as
+/// (both files put it first, `crate::scene::as_toml`), and the file's kind. Only that field
+/// is decoded, after the whole file's checks: a user's way to see what settings made a run.
+pub fn read_scene_text(path: &Path) -> Result<(FileKind, String), CodecError> {
+    let bytes = fs::read(path).map_err(|source| CodecError::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let (kind, payload) = checked_payload(
+        &bytes,
+        path,
+        &[FileKind::ParticleSet, FileKind::Checkpoint],
+        "particle set (rcsph-prep output) or a checkpoint (rcsph-solve output)",
+    )?;
+    let (text, _): (String, usize) = decode_prefix(payload, path)?;
+    Ok((kind, text))
 }
 
 /// Reads and decodes a file of the given kind.

@@ -49,16 +49,32 @@ struct Cli {
 enum Command {
     /// Drive one material point through a strain path described by a TOML file.
     MaterialPoint { path: PathBuf },
+    /// Print the scene a particle set or a checkpoint was made from (TOML, every default
+    /// filled in): the settings that made a run.
+    Scene { file: PathBuf },
 }
 
 fn main() {
     let cli = Cli::parse();
-    if let Some(Command::MaterialPoint { path }) = cli.command {
-        if let Err(e) = rcsph_solve::material_point::run(&path) {
-            eprintln!("rcsph-solve: {e:#}");
-            std::process::exit(2);
+    match cli.command {
+        Some(Command::MaterialPoint { path }) => {
+            if let Err(e) = rcsph_solve::material_point::run(&path) {
+                eprintln!("rcsph-solve: {e:#}");
+                std::process::exit(2);
+            }
+            return;
         }
-        return;
+        Some(Command::Scene { file }) => {
+            match rcsph_exchange::codec::read_scene_text(&file) {
+                Ok((_, text)) => print!("{text}"),
+                Err(e) => {
+                    eprintln!("rcsph-solve: {e}");
+                    std::process::exit(2);
+                }
+            }
+            return;
+        }
+        None => {}
     }
     let opts = Options {
         threads: cli.threads,
