@@ -10,8 +10,9 @@
 //! to such beams (docs/validation.md, "What the residual deflection tracks").
 //!
 //! Off (`None`), the models take the factor as exactly 1 and the step's arithmetic is that of
-//! the rate-independent model bit for bit. Experimental: at 16.7 mm, where the bars are
-//! steel-alone 3-D particles, it did not give the 25 mm result (docs/model.md 22).
+//! the rate-independent model bit for bit. Experimental: at 16.7 mm, where the bars are one
+//! steel-alone 3-D particle across, it parted the K2000 half model's bars at the mirror plane
+//! (docs/model.md 22), and `rcsph-prep` notes a law on such bars.
 
 /// Cowper-Symonds parameters: `C` (1/s) and the exponent `P`.
 #[derive(Debug, Clone, Copy, PartialEq)]
