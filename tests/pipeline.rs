@@ -52,6 +52,27 @@ fn k2000_energy_balance_estimates_for_the_assumed_section() {
     );
 }
 
+#[test]
+fn s800_energy_balance_estimates_for_the_assumed_section() {
+    // Hand calculation for 100 x 100 mm, 2 D10 at d = 80 mm (the D6 top bars left out, as for
+    // K2000's compression steel), fy 300 MPa, f'c 23.78 MPa, E 16.6 GPa, 2400 kg/m^3, L 0.8 m,
+    // 50 kg at 3.5 m/s (306.25 J): As fy = 47.12 kN, a = 23.3 mm, M_u = 3.221 kNm,
+    // P_us = 16.10 kN, EI = 0.1383 MNm^2, k = 12.97 MN/m, m_b = 19.2 kg;
+    // E_t(m_b/3) = 271.5 J, so rigid-plastic 16.86 mm; E_t(m_b/2) = 256.9 J, so elastic 6.29 mm;
+    // elastic-plastic 16.86 + 0.62 = 17.48 mm.
+    let scene =
+        rcsph_exchange::Scene::from_file(&root().join("workflows/s800-3.5.toml"), &[]).unwrap();
+    let e = energy_balance(&scene);
+    assert!((e.p_us / 1e3 - 16.10).abs() < 0.01, "{e:?}");
+    assert!((e.k / 1e6 - 12.97).abs() < 0.01, "{e:?}");
+    assert!((e.rigid_plastic * 1e3 - 16.86).abs() < 0.01, "{e:?}");
+    assert!((e.elastic * 1e3 - 6.29).abs() < 0.01, "{e:?}");
+    assert!((e.elastic_plastic * 1e3 - 17.48).abs() < 0.01, "{e:?}");
+    // Kishi's residual (D1, beta = 1): 0.42 E / P_us = 0.42 x 306.25 J / 16.10 kN = 7.99 mm.
+    let d1 = 0.42 * 0.5 * 50.0 * 3.5f64.powi(2) / e.p_us;
+    assert!((d1 * 1e3 - 7.99).abs() < 0.01, "{d1}");
+}
+
 /// Issue 6: the quick workflow end to end, checked for physics rather than exact numbers.
 #[test]
 fn quick_workflow_runs_end_to_end_and_balances() {
