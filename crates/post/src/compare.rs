@@ -60,7 +60,7 @@ pub fn compare(runs: &[PathBuf], fig: &Path) -> Result<PathBuf> {
         }
         histories.push((
             History::read(&r.join(rundir::HISTORY))?,
-            history::step_peak_force(r)?,
+            crate::rundir::step_peak_force(r)?,
         ));
     }
     let labels = run_labels(runs);

@@ -248,25 +248,6 @@ impl Peaks {
     }
 }
 
-/// The solver's peak impact force over every step, from the run's `summary.json` (N): none
-/// where the run has not finished (no summary yet) or the summary has no such field. Refused: a
-/// summary that is not JSON.
-pub fn step_peak_force(root: &Path) -> crate::error::Result<Option<f64>> {
-    let path = root.join(rcsph_exchange::frame::rundir::SUMMARY);
-    let text = match std::fs::read_to_string(&path) {
-        Ok(t) => t,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
-        Err(e) => return Err(PostError::input(&path, format!("cannot read: {e}"))),
-    };
-    let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| {
-        PostError::input(
-            &path,
-            format!("not the JSON rcsph-solve writes: {e} (delete it to read the history alone)"),
-        )
-    })?;
-    Ok(v.get("peak_impact_force_n").and_then(|f| f.as_f64()))
-}
-
 /// Header of the per-run summary CSV (`compare` and `RUN/plots/summary.csv`).
 pub const PEAKS_CSV_HEADER: &str =
     "run,peak_deflection_mm,time_to_peak_ms,residual_deflection_mm_mean_of_last_10pct,peak_impact_force_kn,\

@@ -1,6 +1,7 @@
 //! Opening and checking a run directory written by `rcsph-solve`.
 //!
-//! Layout (from `rcsph_exchange::frame::rundir`): `RUN/history.csv`, `RUN/frames/frame_NNNNNN.bin`
+//! Layout (from `rcsph_exchange::frame::rundir`): `RUN/history.csv`, `RUN/summary.json` once the
+//! run is done (read for its peak impact force over every step), `RUN/frames/frame_NNNNNN.bin`
 //! numbered in time order without gaps: from 0 for a run from the start, from the restart's
 //! next frame for a run restarted into a fresh directory (`rcsph-solve --restart CKPT -o NEW`
 //! carries the frame numbering on, so NEW's first frame may be frame 5). Everything is checked
@@ -45,7 +46,7 @@ impl RunDir {
             history,
             frames,
             first_frame,
-            step_peak_force: crate::history::step_peak_force(root)?,
+            step_peak_force: step_peak_force(root)?,
         })
     }
 
@@ -114,6 +115,25 @@ fn list_frames(root: &Path) -> Result<(usize, Vec<PathBuf>)> {
         .map(|&i| rundir::frame_path(root, i))
         .collect();
     Ok((first, paths))
+}
+
+/// The solver's peak impact force over every step, from the run's `summary.json` (N): none
+/// where the run has not finished (no summary yet) or the summary has no such field. Refused: a
+/// summary that is not JSON.
+pub fn step_peak_force(root: &Path) -> Result<Option<f64>> {
+    let path = root.join(rundir::SUMMARY);
+    let text = match std::fs::read_to_string(&path) {
+        Ok(t) => t,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+        Err(e) => return Err(PostError::input(&path, format!("cannot read: {e}"))),
+    };
+    let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| {
+        PostError::input(
+            &path,
+            format!("not the JSON rcsph-solve writes: {e} (delete it to read the history alone)"),
+        )
+    })?;
+    Ok(v.get("peak_impact_force_n").and_then(|f| f.as_f64()))
 }
 
 /// Reads a frame and checks it is usable: the codec's header and checksum, equal array
