@@ -26,6 +26,11 @@ K2000 section (150 x 250 mm) unless given.
                                    then the spacing to the next bar particle (in dx), sigma_xx of
                                    the cell and its plastic strain, every frame (pairing shows as
                                    alternating spacings, a bar parting at mid-span as the mirror gap)
+  probe.py stretch VTU DX [BAND]   along the first bottom bar line from mid-span, in bands of BAND m
+                                   (default 0.1): the bar's stretch along x (its particles'
+                                   spacing less dx) beside its strain_xx (the integral of the
+                                   SPH velocity gradient, which its stress follows) and plastic
+                                   strain; then the line end's u_x against the strain's integral
   probe.py pairs RUN DX [ETA] [EPS] [FORM]
                                    the force that the SPH pair sums carry across the planes
                                    between particle columns (x < 0.25 m): the bottom's (z < 0.1 m)
@@ -178,6 +183,36 @@ def bars(run, dx, rows=14):
         print(name, "mirror %.2f |" % mirror,
               " ".join("%.2f(%.0f,%.4f)" % (gap[k], sxx[k], d["plastic_strain"][ids[k]])
                        for k in range(min(rows, len(gap)))))
+
+
+def stretch(vtu, dx, band=0.1):
+    # A bar particle's stress follows `strain`, the time integral of sym(L) from the SPH
+    # velocity gradient over all its neighbours (concrete ones included); the bar's own length
+    # is the distance of its particles. This sets the two side by side along the first bottom
+    # bar line (the lowest steel row, its first y), in bands of BAND m of initial x from mid-span.
+    m = meshio.read(vtu)
+    d = {k: np.asarray(v) for k, v in m.point_data.items()}
+    x0 = m.points - d["displacement"]
+    p = m.points
+    tag = d["tag"].ravel()
+    zb = x0[tag == 1, 2].min()
+    steel = np.where((tag == 1) & (np.abs(x0[:, 2] - zb) < 0.3 * dx))[0]
+    y = np.unique(np.round(x0[steel, 1], 4))[0]
+    ids = steel[np.abs(x0[steel, 1] - y) < 1e-4]
+    ids = ids[np.argsort(x0[ids, 0])]
+    e = d["strain"].reshape(-1, 3, 3)[:, 0, 0]
+    pe = d["plastic_strain"].ravel()
+    stretch_x = np.diff(p[ids, 0]) / dx - 1.0
+    print("bar line y %.4f z %.4f, %d particles; mid-span particle's gap to its mirror ghost %.3f dx"
+          % (y, zb, len(ids), 2.0 * p[ids[0], 0] / dx))
+    step = max(1, int(round(band / dx)))
+    for b in range(0, len(stretch_x), step):
+        s = slice(b, b + step)
+        print("  x0 %.2f-%.2f m: stretch along x %+.4f, strain_xx %+.4f, plastic strain %.4f"
+              % (x0[ids[b], 0], x0[ids[min(b + step, len(ids) - 1)], 0], stretch_x[s].mean(),
+                 e[ids[s]].mean(), pe[ids[s]].mean()))
+    print("  u_x of the line's last particle %.2f mm; integral of strain_xx along the line %.2f mm"
+          % (1e3 * (p[ids[-1], 0] - x0[ids[-1], 0]), 1e3 * dx * e[ids].sum()))
 
 
 def kernel(r, h):
@@ -360,6 +395,8 @@ if __name__ == "__main__":
         cap(args[0], float(args[1]), float(args[2]))
     elif cmd == "bars":
         bars(args[0], float(args[1]))
+    elif cmd == "stretch":
+        stretch(args[0], *map(float, args[1:3]))
     elif cmd == "column":
         column(args[0], float(args[1]))
     elif cmd == "timeline":
