@@ -30,7 +30,8 @@ K2000 section (150 x 250 mm) unless given.
                                    (default 0.1): the bar's stretch along x (its particles'
                                    spacing less dx) beside its strain_xx (the integral of the
                                    SPH velocity gradient, which its stress follows) and plastic
-                                   strain; then the line end's u_x against the strain's integral
+                                   strain, and the concrete's strain_xx at the bar's level; then the line end's u_x against
+                                   the strain's integral
   probe.py pairs RUN DX [ETA] [EPS] [FORM]
                                    the force that the SPH pair sums carry across the planes
                                    between particle columns (x < 0.25 m): the bottom's (z < 0.1 m)
@@ -44,6 +45,12 @@ K2000 section (150 x 250 mm) unless given.
   probe.py column RUN DX           the mid-span particle column (initial x < DX) in 50 mm bands of
                                    initial height: concrete particles, how many eroded, how many
                                    with a tension damage above 0.5, mean sigma_xx (MPa)
+  probe.py energies RUN T1,T2,...  RUN/history.csv's first row at or after each time (ms): the
+                                   deflection relative to the support line and the support line's
+                                   own (mm), and the energy columns (J, of the model as run)
+  probe.py line-share [ETA]        on a cubic lattice at h = ETA dx (default 1.3): the share of a
+                                   particle's L_xx weight that its neighbours on the x axis carry
+                                   (a bar one particle across: its own line's share)
   probe.py reaction RUN MS [FROM]  means of support_force_n (kN) over windows of MS ms from FROM ms
                                    (default 0) in RUN/history.csv, whole windows only, and the deflection at the end
   probe.py relative RUN DX [XS]    every frame: mean vertical displacement (mm, down positive) of the
@@ -168,12 +175,19 @@ def overstrength(run, st=3.16e6):
               % (over.sum(), (over & (d["cracked"] > 0)).sum(), w[conc].max() / 1e6, med))
 
 
+def bottom_bar_line(x0, tag, dx):
+    """The first bottom bar line: main-bar particles (tag 1) of the lowest row, at its first y,
+    in the order of their initial x."""
+    zb = x0[tag == 1, 2].min()
+    steel = np.where((tag == 1) & (np.abs(x0[:, 2] - zb) < 0.3 * dx))[0]
+    y = np.unique(np.round(x0[steel, 1], 4))[0]
+    ids = steel[np.abs(x0[steel, 1] - y) < 1e-4]
+    return ids[np.argsort(x0[ids, 0])], y, zb
+
+
 def bars(run, dx, rows=14):
     for name, x0, d in frames(run):
-        steel = np.where((d["tag"].ravel() == 1) & (x0[:, 2] < 0.1) & (x0[:, 1] < 0))[0]
-        y = np.unique(np.round(x0[steel, 1], 4))[0]
-        ids = steel[np.abs(x0[steel, 1] - y) < 1e-4]
-        ids = ids[np.argsort(x0[ids, 0])]
+        ids = bottom_bar_line(x0, d["tag"].ravel(), dx)[0]
         p = x0 + d["displacement"]
         gap = np.linalg.norm(np.diff(p[ids], axis=0), axis=1) / dx
         sxx = d["stress"].reshape(-1, 9)[ids, 0] / 1e6
@@ -195,12 +209,10 @@ def stretch(vtu, dx, band=0.1):
     x0 = m.points - d["displacement"]
     p = m.points
     tag = d["tag"].ravel()
-    zb = x0[tag == 1, 2].min()
-    steel = np.where((tag == 1) & (np.abs(x0[:, 2] - zb) < 0.3 * dx))[0]
-    y = np.unique(np.round(x0[steel, 1], 4))[0]
-    ids = steel[np.abs(x0[steel, 1] - y) < 1e-4]
-    ids = ids[np.argsort(x0[ids, 0])]
+    ids, y, zb = bottom_bar_line(x0, tag, dx)
     e = d["strain"].reshape(-1, 3, 3)[:, 0, 0]
+    # The concrete at the bar's level (initial z within dx of the line's), for the same bands.
+    level = (tag == 0) & (np.abs(x0[:, 2] - zb) < dx)
     pe = d["plastic_strain"].ravel()
     stretch_x = np.diff(p[ids, 0]) / dx - 1.0
     print("bar line y %.4f z %.4f, %d particles; mid-span particle's gap to its mirror ghost %.3f dx"
@@ -208,9 +220,12 @@ def stretch(vtu, dx, band=0.1):
     step = max(1, int(round(band / dx)))
     for b in range(0, len(stretch_x), step):
         s = slice(b, b + step)
-        print("  x0 %.2f-%.2f m: stretch along x %+.4f, strain_xx %+.4f, plastic strain %.4f"
-              % (x0[ids[b], 0], x0[ids[min(b + step, len(ids) - 1)], 0], stretch_x[s].mean(),
-                 e[ids[s]].mean(), pe[ids[s]].mean()))
+        lo, hi = x0[ids[b], 0], x0[ids[min(b + step, len(ids) - 1)], 0]
+        band_c = level & (x0[:, 0] >= lo) & (x0[:, 0] < hi)
+        print("  x0 %.2f-%.2f m: stretch along x %+.4f, strain_xx %+.4f, plastic strain %.4f;"
+              " concrete at its level strain_xx %+.4f" % (lo, hi, stretch_x[s].mean(),
+                                                         e[ids[s]].mean(), pe[ids[s]].mean(),
+                                                         e[band_c].mean()))
     print("  u_x of the line's last particle %.2f mm; integral of strain_xx along the line %.2f mm"
           % (1e3 * (p[ids[-1], 0] - x0[ids[-1], 0]), 1e3 * dx * e[ids].sum()))
 
@@ -219,6 +234,28 @@ def kernel(r, h):
     q = r / h
     w = np.where(q < 1, 2 / 3 - q * q + 0.5 * q ** 3, np.where(q < 2, (2 - q) ** 3 / 6, 0.0))
     return 3 / (2 * np.pi * h ** 3) * w
+
+
+def kernel_grad_factor(r, h):
+    """(dW/dr) / r of `kernel`: grad_a W_ab = kernel_grad_factor(r, h) (x_a - x_b)."""
+    q = r / h
+    dq = np.where(q < 1, -2 * q + 1.5 * q * q, np.where(q < 2, -0.5 * (2 - q) ** 2, 0.0))
+    return 3 / (2 * np.pi) / h ** 4 * dq / np.maximum(r, 1e-12)
+
+
+def line_share(eta):
+    # On a cubic lattice, the share of the xx weight sum_b V_b (x_b - x_a)_x dW/dx_a (which is 1
+    # for the full support) that the neighbours on the x axis through a carry: how much of a
+    # one-particle bar's L_xx is its own line's, the rest being its surroundings'.
+    n = int(np.ceil(2 * eta))
+    g = np.arange(-n, n + 1, dtype=float)
+    x, y, z = np.meshgrid(g, g, g, indexing="ij")
+    r = np.sqrt(x * x + y * y + z * z)
+    c = -x * kernel_grad_factor(r, eta) * x  # x_b - x_a = x, dW/dx_a = f (x_a - x_b)_x = -f x
+    c[n, n, n] = 0.0
+    on_line = c[:, n, n].sum()
+    print("eta %.2f: sum over the lattice %.4f, on the x axis %.4f, share %.3f"
+          % (eta, c.sum(), on_line, on_line / c.sum()))
 
 
 def artificial(stress, rho, eps):
@@ -236,11 +273,6 @@ def pairs(run, dx, eta=1.3, eps=0.0, form="volume", depth=0.25):
         sys.exit("pairs needs frame 0 for the masses: rcsph-post RUN --frames all (or 0,...)")
     # The initial density times the cell volume.
     mass = meshio.read(first[0]).point_data["density"] * dx ** 3
-
-    def grad_factor(r):
-        q = r / h
-        dq = np.where(q < 1, -2 * q + 1.5 * q * q, np.where(q < 2, -0.5 * (2 - q) ** 2, 0.0))
-        return 3 / (2 * np.pi) / h ** 4 * dq / np.maximum(r, 1e-12)
 
     for name, x0, d in frames(run):
         p = x0 + d["displacement"]
@@ -261,7 +293,7 @@ def pairs(run, dx, eta=1.3, eps=0.0, form="volume", depth=0.25):
             right = np.where((x0[:, 0] > xc) & (x0[:, 0] < xc + 2.5 * h) & live)[0]
             rab = p[left][:, None, :] - p[right][None, :, :]
             r = np.linalg.norm(rab, axis=2)
-            g = grad_factor(r)[:, :, None] * rab
+            g = kernel_grad_factor(r, h)[:, :, None] * rab
             if form == "volume":
                 pair = (sr[left][:, None] * ir[right][None, :, None, None]
                         + sr[right][None, :] * ir[left][:, None, None, None])
@@ -363,6 +395,21 @@ def rows(vtu):
             for r in layers.values()))
 
 
+def energies(run, times):
+    h = np.genfromtxt(run + "/history.csv", delimiter=",", names=True)
+    t = h["time_s"] * 1e3
+    print("t_ms relative_mm support_line_mm artificial_stress_j viscous_j "
+          "material_dissipation_j internal_j kinetic_j input_j")
+    for T in times:
+        i = np.searchsorted(t, T - 1e-9)
+        if i >= len(t):
+            break
+        print("%g %.2f %.2f %.1f %.1f %.1f %.1f %.1f %.1f" % (
+            T, 1e3 * h["relative_disp_m"][i], 1e3 * h["support_line_disp_m"][i],
+            *(h[k][i] for k in ("artificial_stress_j", "viscous_j", "material_dissipation_j",
+                                "internal_j", "kinetic_j", "input_j"))))
+
+
 def reaction(run, window_ms, from_ms=0.0):
     h = np.genfromtxt(run + "/history.csv", delimiter=",", names=True)
     t, f = h["time_s"] * 1e3, h["support_force_n"] / 1e3
@@ -405,6 +452,10 @@ if __name__ == "__main__":
         relative(args[0], float(args[1]), *map(float, args[2:]))
     elif cmd == "rows":
         rows(args[0])
+    elif cmd == "energies":
+        energies(args[0], [float(x) for x in args[1].split(",")])
+    elif cmd == "line-share":
+        line_share(float(args[0]) if args else 1.3)
     elif cmd == "reaction":
         reaction(args[0], *map(float, args[1:3]))
     elif cmd == "pairs":
