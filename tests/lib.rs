@@ -92,6 +92,9 @@ pub struct EnergyBalance {
     pub elastic: f64,
     /// Elastic-perfectly-plastic peak E_t/P_us + delta_y/2 (m).
     pub elastic_plastic: f64,
+    /// Kishi's residual deflection 0.42 E / P_us (refdata D1, beta = 1), E the impact energy
+    /// (m).
+    pub kishi_residual: f64,
 }
 
 pub fn energy_balance(scene: &rcsph_exchange::Scene) -> EnergyBalance {
@@ -130,5 +133,6 @@ pub fn energy_balance(scene: &rcsph_exchange::Scene) -> EnergyBalance {
         rigid_plastic,
         elastic,
         elastic_plastic,
+        kishi_residual: 0.42 * e_in / p_us,
     }
 }

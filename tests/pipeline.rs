@@ -46,6 +46,8 @@ fn k2000_energy_balance_estimates_for_the_assumed_section() {
     let e = energy_balance(&scene);
     assert!((e.p_us / 1e3 - 38.46).abs() < 0.1, "{e:?}");
     assert!((e.k / 1e6 - 24.02).abs() < 0.05, "{e:?}");
+    // D1: 0.42 x 2904 J / 38.46 kN = 31.7 mm (docs/validation.md's table).
+    assert!((e.kishi_residual * 1e3 - 31.71).abs() < 0.05, "{e:?}");
     assert!(
         e.elastic < e.elastic_plastic && e.rigid_plastic < e.elastic_plastic,
         "{e:?}"
@@ -69,8 +71,7 @@ fn s800_energy_balance_estimates_for_the_assumed_section() {
     assert!((e.elastic * 1e3 - 6.29).abs() < 0.01, "{e:?}");
     assert!((e.elastic_plastic * 1e3 - 17.48).abs() < 0.01, "{e:?}");
     // Kishi's residual (D1, beta = 1): 0.42 E / P_us = 0.42 x 306.25 J / 16.10 kN = 7.99 mm.
-    let d1 = 0.42 * 0.5 * 50.0 * 3.5f64.powi(2) / e.p_us;
-    assert!((d1 * 1e3 - 7.99).abs() < 0.01, "{d1}");
+    assert!((e.kishi_residual * 1e3 - 7.99).abs() < 0.01, "{e:?}");
 }
 
 /// Issue 6: the quick workflow end to end, checked for physics rather than exact numbers.
