@@ -180,6 +180,23 @@ extreme_test!(
     Some(0.001)
 );
 
+// Steel-alone bars (the small beam's D10 are 0.2 of a cell) that strain along their own line
+// and act on their own bar only (docs/model.md 23), at the suite's speed and at 50 m/s.
+extreme_test!(
+    bars_straining_along_their_own_line,
+    ["model.steel_cell_fraction=0.1", "model.bar_strain=\"line\""],
+    None
+);
+extreme_test!(
+    bars_straining_along_their_own_line_at_50_mps,
+    [
+        "model.steel_cell_fraction=0.1",
+        "model.bar_strain=\"line\"",
+        "impactor.velocity=50.0"
+    ],
+    Some(0.001)
+);
+
 // An impactor made of particles meeting the beam by contact between bodies (docs/model.md 17),
 // at the suite's speed and at 50 m/s.
 extreme_test!(

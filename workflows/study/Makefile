@@ -97,16 +97,22 @@ $(OUT)/residual_$(1)/particles.bin: $(SCENE) | tools
 $(OUT)/residual_$(1)/run/summary.json: $(OUT)/residual_$(1)/particles.bin
 	$(ROOT)/workflows/solve-or-resume.sh $(BIN)/rcsph-solve $$< $$(@D) --threads $(THREADS) --quiet
 endef
-RESID_CASES := base fy1.25 fy1.5 v3.11 v2.2 cs40.4_5 dx16.7_base dx16.7_cs40.4_5
+RESID_CASES := base fy1.25 fy1.5 v3.11 v2.2 cs40.4_5 steel steel_line dx16.7_base dx16.7_cs40.4_5 dx16.7_line
 $(eval $(call rcase,base,))
 $(eval $(call rcase,fy1.25,materials.steel.yield_stress=457.5e6))
 $(eval $(call rcase,fy1.5,materials.steel.yield_stress=549e6))
 $(eval $(call rcase,v3.11,impactor.velocity=3.111))
 $(eval $(call rcase,v2.2,impactor.velocity=2.2))
 $(eval $(call rcase,cs40.4_5,materials.steel.cowper_symonds_c=40.4 materials.steel.cowper_symonds_p=5))
+# The D13 bars as steel alone (steel fraction 0.21 at 25 mm), the particle they are at 16.7 mm
+# and finer.
+$(eval $(call rcase,steel,model.steel_cell_fraction=0.2))
+# ... and as bars that strain along their own line (model.bar_strain = "line", docs/model.md 23).
+$(eval $(call rcase,steel_line,model.steel_cell_fraction=0.2 model.bar_strain=line))
 # The scene's case and the rate law at 16.7 mm (a later --set wins over RESID's dx).
 $(eval $(call rcase,dx16.7_base,numerics.dx=0.0166666666666667))
 $(eval $(call rcase,dx16.7_cs40.4_5,numerics.dx=0.0166666666666667 materials.steel.cowper_symonds_c=40.4 materials.steel.cowper_symonds_p=5))
+$(eval $(call rcase,dx16.7_line,numerics.dx=0.0166666666666667 model.bar_strain=line))
 residual: $(foreach c,$(RESID_CASES),$(OUT)/residual_$(c)/run/summary.json)
 	python3 residual.py $(OUT) $(BIN)/rcsph-solve
 

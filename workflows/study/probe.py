@@ -32,6 +32,22 @@ K2000 section (150 x 250 mm) unless given.
                                    SPH velocity gradient, which its stress follows) and plastic
                                    strain, and the concrete's strain_xx at the bar's level; then the line end's u_x against
                                    the strain's integral
+  probe.py excess VTU DX [BAND] [DY DZ]
+                                   along the first bottom bar line (or the line DY, DZ lattice steps
+                                   beside it, concrete for DY or DZ not 0), in bands of BAND m
+                                   (default 0.1) from mid-span: the pairs' excess, each pair's
+                                   change of spacing along x less the mean strain_xx of its two
+                                   particles times dx (mm), summed per band, and the band's
+                                   largest single pair; the mid-span particle's u_x (the mirror
+                                   plane's share), the line end's u_x and the strain's integral
+  probe.py zigzag RUN DX [EVERY]   every EVERY-th frame (default 1): the rms over the first bottom
+                                   bar line of the second difference of the displacement along it,
+                                   u_k - (u_k-1 + u_k+1)/2, per axis (mm), and the same for the
+                                   concrete line one dx below it: the particle-scale part of the
+                                   motion, which an affine or smoothly bending line does not have;
+                                   for the bar also the lag-1 correlation of those differences
+                                   (-1: the period-2 mode, every other particle the other way;
+                                   -2/3: uncorrelated noise)
   probe.py pairs RUN DX [ETA] [EPS] [FORM]
                                    the force that the SPH pair sums carry across the planes
                                    between particle columns (x < 0.25 m): the bottom's (z < 0.1 m)
@@ -228,6 +244,62 @@ def stretch(vtu, dx, band=0.1):
                                                          e[band_c].mean()))
     print("  u_x of the line's last particle %.2f mm; integral of strain_xx along the line %.2f mm"
           % (1e3 * (p[ids[-1], 0] - x0[ids[-1], 0]), 1e3 * dx * e[ids].sum()))
+
+
+def line_ids(x0, tag, dx, dy=0, dz=0):
+    """The particles of the lattice line DY, DZ steps from the first bottom bar line (that line
+    itself for 0, 0), in the order of their initial x."""
+    ids, y, zb = bottom_bar_line(x0, tag, dx)
+    if dy == 0 and dz == 0:
+        return ids
+    on = (np.abs(x0[:, 1] - (y + dy * dx)) < 0.3 * dx) & (np.abs(x0[:, 2] - (zb + dz * dx)) < 0.3 * dx)
+    ids = np.where(on)[0]
+    return ids[np.argsort(x0[ids, 0])]
+
+
+def excess(vtu, dx, band=0.1, dy=0, dz=0):
+    # The line's length is the mid-span particle's x, plus the sum of its pairs' spacings; each
+    # spacing changes by the pair's strain (the mean of its two particles' strain_xx times dx) and
+    # by an excess that no particle's strain shows. The end's u_x is the sum of the three.
+    m = meshio.read(vtu)
+    d = {k: np.asarray(v) for k, v in m.point_data.items()}
+    p = m.points
+    x0 = p - d["displacement"]
+    tag = d["tag"].ravel()
+    ids = line_ids(x0, tag, dx, int(dy), int(dz))
+    e = d["strain"].reshape(-1, 9)[ids, 0]
+    ex = np.diff(p[ids, 0]) - dx - 0.5 * (e[:-1] + e[1:]) * dx
+    print("line y %.4f z %.4f (tags %s), %d particles: mid-span particle u_x %+.2f mm, end u_x"
+          " %.2f mm, integral of strain_xx %.2f mm, pairs' excess %+.2f mm"
+          % (x0[ids[0], 1], x0[ids[0], 2], ",".join(map(str, np.unique(tag[ids]))), len(ids),
+             1e3 * (p[ids[0], 0] - x0[ids[0], 0]), 1e3 * (p[ids[-1], 0] - x0[ids[-1], 0]),
+             1e3 * dx * e.sum(), 1e3 * ex.sum()))
+    step = max(1, int(round(band / dx)))
+    for b in range(0, len(ex), step):
+        s = ex[b:b + step]
+        k = int(np.argmax(np.abs(s)))
+        print("  x0 %.2f m: excess %+.2f mm, largest pair %+.2f mm at x0 %.3f m"
+              % (x0[ids[b], 0], 1e3 * s.sum(), 1e3 * s[k], x0[ids[b + k], 0]))
+
+
+def zigzag(run, dx, every=1):
+    # The lag-1 correlation of the bar's second differences tells the pattern: -1 for the
+    # period-2 mode (every other particle displaced the other way, which the SPH gradient of each
+    # particle does not see: its two nearest neighbours cancel), -2/3 for uncorrelated noise.
+    rms = lambda a: 1e3 * np.sqrt((a ** 2).mean(axis=0))
+    corr = lambda a: [np.corrcoef(a[:-1, k], a[1:, k])[0, 1] for k in range(3)]
+    for k, (name, x0, d) in enumerate(frames(run)):
+        if k % every:
+            continue
+        u = np.asarray(d["displacement"])
+        tag = np.asarray(d["tag"]).ravel()
+        sec = []
+        for ids in (line_ids(x0, tag, dx), line_ids(x0, tag, dx, 0, -1)):
+            ul = u[ids]
+            sec.append(ul[1:-1] - 0.5 * (ul[:-2] + ul[2:]))
+        c = corr(sec[0]) if np.abs(sec[0]).max() > 0 else [np.nan] * 3
+        print(name, "bar x y z %.3f %.3f %.3f mm (lag-1 correlation %.2f %.2f %.2f)"
+              " | concrete below %.3f %.3f %.3f mm" % (*rms(sec[0]), *c, *rms(sec[1])))
 
 
 def kernel(r, h):
@@ -444,6 +516,10 @@ if __name__ == "__main__":
         bars(args[0], float(args[1]))
     elif cmd == "stretch":
         stretch(args[0], *map(float, args[1:3]))
+    elif cmd == "excess":
+        excess(args[0], *map(float, args[1:5]))
+    elif cmd == "zigzag":
+        zigzag(args[0], float(args[1]), *map(int, args[2:3]))
     elif cmd == "column":
         column(args[0], float(args[1]))
     elif cmd == "timeline":

@@ -29,8 +29,11 @@ CASES = [
     ("v3.11", "half the energy"),
     ("v2.2", "a quarter of the energy"),
     ("cs40.4_5", "Cowper-Symonds steel, C 40.4 /s, P 5 (P_us static)"),
+    ("steel", "the D13 bars steel alone (as at 16.7 mm and finer)"),
+    ("steel_line", "steel alone, straining along their own line (bar_strain line)"),
     ("dx16.7_base", "the scene at 16.7 mm"),
     ("dx16.7_cs40.4_5", "Cowper-Symonds steel at 16.7 mm"),
+    ("dx16.7_line", "bars straining along their own line at 16.7 mm"),
 ]
 
 

@@ -93,6 +93,36 @@ fn crack_closure_by_opening_needs_the_crack_reading() {
     assert!(e.to_string().contains("fixed_crack"), "{e}");
 }
 
+/// docs/model.md 23: bars straining along their own line need the volume form and the plain
+/// gradient; the default is not written into the scene (files without the option read as
+/// before), the option is, and both round-trip.
+#[test]
+fn bar_strain_line_needs_the_volume_form_and_round_trips() {
+    use rcsph_exchange::scene::BarStrain;
+    let with = |extra: &[&str]| {
+        let sets: Vec<String> = extra.iter().map(|s| s.to_string()).collect();
+        Scene::from_file(&k2000(), &sets)
+    };
+    let s = with(&[]).unwrap();
+    assert_eq!(s.model.bar_strain, BarStrain::Neighbourhood);
+    assert!(!s.to_toml_string().contains("bar_strain"));
+    let s = with(&["model.bar_strain=line"]).unwrap();
+    assert_eq!(s.model.bar_strain, BarStrain::Line);
+    let text = s.to_toml_string();
+    assert!(text.contains("bar_strain = \"line\""), "{text}");
+    assert_eq!(Scene::from_toml_str(&text, "roundtrip", &[]).unwrap(), s);
+    for bad in [
+        "numerics.stress_form=density",
+        "numerics.kernel_correction=true",
+    ] {
+        let e = with(&["model.bar_strain=line", bad]).unwrap_err();
+        assert_eq!(e.key, "model.bar_strain", "{e}");
+        assert!(e.to_string().contains("volume"), "{e}");
+    }
+    let e = with(&["model.bar_strain=own"]).unwrap_err();
+    assert_eq!(e.key, "model.bar_strain", "{e}");
+}
+
 /// docs/model.md 22: the steel's Cowper-Symonds law takes both parameters or neither, each
 /// positive, and goes through `--set` and the embedded scene's round trip.
 #[test]

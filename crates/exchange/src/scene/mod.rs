@@ -171,6 +171,26 @@ pub enum ErosionStrain {
     Rate,
 }
 
+/// Where a steel-alone bar particle takes its strain from (docs/model.md 23).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum BarStrain {
+    /// The SPH velocity gradient over all its neighbours, concrete included (METHOD.md 2): a
+    /// 3-D von Mises particle.
+    #[default]
+    Neighbourhood,
+    /// Its own bar: a 1-D bar along its axis whose strain rate is the relative velocity of its
+    /// bar neighbours along it, and whose stress acts on them only; the concrete holds it
+    /// through the concrete's own stress.
+    Line,
+}
+
+impl BarStrain {
+    fn is_default(&self) -> bool {
+        *self == BarStrain::default()
+    }
+}
+
 /// Physics switches. Each costs nothing when off.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -210,6 +230,10 @@ pub struct Model {
     /// fill a composite, the reading before. The default 0.3 is about where scaled steel
     /// becomes as heavy as the concrete it replaces (2350 / 7850 = 0.30 for K2000).
     pub steel_cell_fraction: f64,
+    /// Where a steel-alone bar particle's strain comes from (docs/model.md 23). Left out of the
+    /// written scene at its default, so files without the option read as before.
+    #[serde(skip_serializing_if = "BarStrain::is_default")]
+    pub bar_strain: BarStrain,
     /// How the beam and the bodies act on each other.
     pub body_interaction: BodyInteraction,
     /// Plane strain across this axis: no particle moves along it. For a slab between two
@@ -239,6 +263,7 @@ impl Default for Model {
             artificial_stress_on: ArtificialStressOn::All,
             axial_bars: true,
             steel_cell_fraction: 0.3,
+            bar_strain: BarStrain::Neighbourhood,
             body_interaction: BodyInteraction::Kernel,
             plane_strain: None,
         }

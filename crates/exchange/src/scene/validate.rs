@@ -7,8 +7,8 @@
 //! itself (bars sharing particles, particles on a symmetry plane) live in `rcsph-prep`.
 
 use super::{
-    load::SceneError, Beam, Body, CrackClosure, MaterialSpec, Scene, Shape, Side, SupportShape,
-    TensionDamage,
+    load::SceneError, BarStrain, Beam, Body, CrackClosure, MaterialSpec, Scene, Shape, Side,
+    StressForm, SupportShape, TensionDamage,
 };
 
 /// More particles than this is almost surely a typo in `numerics.dx` (and would exhaust memory).
@@ -198,6 +198,18 @@ impl Checker<'_> {
                 "\"opening\" tracks the cracks of model.tension_damage = \"crack\" or \
                  \"fixed_crack\"; with another reading use \"immediate\" (the default)",
             ));
+        }
+        if m.bar_strain == BarStrain::Line {
+            let n = &self.scene.numerics;
+            if n.stress_form != StressForm::Volume || n.kernel_correction {
+                return Err(self.err(
+                    "model.bar_strain",
+                    "\"line\"",
+                    "\"line\" is conjugate to the volume form of the stress term with the plain \
+                     kernel gradient: it needs numerics.stress_form = \"volume\" (the default) \
+                     and numerics.kernel_correction = false (the default)",
+                ));
+            }
         }
         if let Some(axis) = m.plane_strain {
             let planes = self.scene.symmetry_planes.iter().filter(|p| p.axis == axis);

@@ -145,6 +145,9 @@ impl Material for AxialBar {
     fn stored_energy(&self, _stress: &Sym6, h: &[f64]) -> f64 {
         0.5 * h[S] * h[S] / self.youngs_modulus
     }
+    fn bar_axis(&self) -> Option<[f64; 3]> {
+        Some(self.axis)
+    }
 }
 
 #[cfg(test)]

@@ -19,7 +19,10 @@ pub mod von_mises;
 
 use nalgebra::Matrix3;
 use rcsph_exchange::tensor::Sym6;
-use rcsph_exchange::{scene::Model, MaterialInstance};
+use rcsph_exchange::{
+    scene::{BarStrain, Model},
+    MaterialInstance,
+};
 
 /// Names of the six components of a [`Sym6`], in its order.
 pub const SYM6_NAMES: [&str; 6] = ["xx", "yy", "zz", "xy", "yz", "zx"];
@@ -86,6 +89,12 @@ pub trait Material: Send + Sync + std::fmt::Debug {
     /// forgot shows up in the balance instead of silently counting 0).
     fn stored_energy(&self, _stress: &Sym6, _history: &[f64]) -> f64 {
         f64::NAN
+    }
+    /// The initial axis of a particle that is a bar on its own (an [`axial_bar::AxialBar`]
+    /// that no composite holds): under `model.bar_strain = "line"` its strain comes from its
+    /// own bar (docs/model.md 23). None for everything else.
+    fn bar_axis(&self) -> Option<[f64; 3]> {
+        None
     }
 }
 
@@ -266,7 +275,8 @@ pub fn check_instance(
 /// scaled by `instance.scale`, or, where the instance has a matrix (`matrix` is the spec of the
 /// scene material that `instance.matrix` names), a [`composite::Composite`] of the spec scaled
 /// by `scale` and the matrix scaled by `1 - scale`. With `model.axial_bars` on, the composite's
-/// steel part of a von Mises bar with a `bar_axis` is an [`axial_bar::AxialBar`] along it.
+/// steel part of a von Mises bar with a `bar_axis` is an [`axial_bar::AxialBar`] along it; with
+/// `model.bar_strain = "line"` so is a steel-alone bar cell (docs/model.md 23).
 ///
 /// `scale` multiplies every quantity with the units of stress (E, strengths, hardening moduli),
 /// the density and the fracture energy, and leaves nu alone. Every stress-strain curve is then
@@ -282,7 +292,13 @@ pub fn build(
     use rcsph_exchange::scene::MaterialSpec;
     let s = instance.scale;
     match matrix {
-        None => build_spec(&instance.spec, s, switches),
+        // A steel-alone bar cell as a bar along its axis (docs/model.md 23).
+        None => match (&instance.spec, instance.bar_axis) {
+            (MaterialSpec::VonMises(v), Some(axis)) if switches.bar_strain == BarStrain::Line => {
+                Box::new(axial_bar::AxialBar::new(&von_mises_params(v, s), axis))
+            }
+            _ => build_spec(&instance.spec, s, switches),
+        },
         Some(m) => {
             let bar = match (&instance.spec, instance.bar_axis) {
                 (MaterialSpec::VonMises(v), Some(axis)) if switches.axial_bars => {

@@ -22,8 +22,8 @@
 mod lanes;
 
 use crate::equations::{
-    artificial_stress, average_velocity, continuity, dot, kernel_correction, momentum, sub,
-    velocity_gradient, viscosity,
+    artificial_stress, average_velocity, bar_line, continuity, dot, kernel_correction, momentum,
+    sub, velocity_gradient, viscosity,
 };
 use crate::kernel;
 use crate::neighbours::Neighbours;
@@ -109,6 +109,10 @@ pub struct Ext<'a> {
     pub rs: &'a [Sym6],
     /// `sfac B` of the corrected gradient (pass 2; empty when the correction is off).
     pub pr2: &'a [[f64; 9]],
+    /// Under `model.bar_strain = "line"` (else both empty): each particle's bar group (0: not a
+    /// bar of its own) and, in pass 2, its axial correction `c` (`equations::bar_line`).
+    pub group: &'a [u8],
+    pub line_c: &'a [f64],
 }
 
 /// Outputs of pass 1 for the real particles.
@@ -286,6 +290,50 @@ fn rates_impl<const XSPH: bool, const CORR: bool, const VOL: bool>(
         });
 }
 
+/// The strain rate of the bars of their own under `model.bar_strain = "line"`, after pass 1 and
+/// from its pairs: for each real particle of a bar group (`group[i] != 0`) the velocity gradient
+/// over its own bar's neighbours times the axial correction `c` along its initial `axis`
+/// (`equations::bar_line`), into `l` and `c`; zero for the others. In the volume form only
+/// (`Scene` validation), so the weight is `V_b`.
+pub fn line_rates(
+    pairs: &Pairs,
+    count: &[u32],
+    e: &Ext,
+    axis: &[[f64; 3]],
+    l: &mut [[f64; 9]],
+    c: &mut [f64],
+) {
+    l.par_iter_mut()
+        .zip(c.par_iter_mut())
+        .enumerate()
+        .with_min_len(MIN_LEN)
+        .for_each(|(i, (li, ci))| {
+            let g = e.group[i];
+            *li = [0.0; 9];
+            *ci = 0.0;
+            if g == 0 {
+                return;
+            }
+            let (pi, vi) = (e.pos[i], e.vel[i]);
+            let mut lg = [0.0; 9];
+            let mut mm = [0.0; 9];
+            let slots = i * pairs.stride..i * pairs.stride + count[i] as usize;
+            for (&j, &f) in pairs.j[slots.clone()].iter().zip(&pairs.f[slots]) {
+                let j = j as usize;
+                if e.group[j] != g {
+                    continue;
+                }
+                let x = sub(&pi, &e.pos[j]);
+                let grad = [f * x[0], f * x[1], f * x[2]];
+                let vol = e.vol[j];
+                velocity_gradient::accumulate(&mut lg, vol, &sub(&vi, &e.vel[j]), &grad);
+                velocity_gradient::accumulate(&mut mm, vol, &x, &grad);
+            }
+            *ci = bar_line::axial_correction(&mm, &axis[i]);
+            *li = lg.map(|v| *ci * v);
+        });
+}
+
 /// Settings of pass 2.
 #[derive(Debug, Clone, Copy)]
 pub struct ForceModel {
@@ -312,7 +360,7 @@ pub fn accelerations(
     let volume = !e.irho.is_empty();
     let (w_dx, n) = m.artificial_stress.unwrap_or((1.0, 0.0));
     #[cfg(target_arch = "x86_64")]
-    if code.lanes() && !corr {
+    if code.lanes() && !corr && e.group.is_empty() {
         const_dispatch2!(
             (m.artificial_stress.is_some(), volume),
             lanes::accelerations(pairs, count, e, m, w_dx, n, acc, visc)
@@ -344,6 +392,7 @@ fn acc_impl<const AS: bool, const CORR: bool, const VOL: bool>(
         .for_each(|(i, (a_out, p_out))| {
             let (pi, vi, hi, si, ci, rhoi) =
                 (e.pos[i], e.vel[i], e.h[i], e.sfac[i], e.c[i], e.rho[i]);
+            let line = !e.group.is_empty();
             let mut a = [0.0; 3];
             let mut a_r = [0.0; 3];
             let mut power = 0.0;
@@ -401,11 +450,22 @@ fn acc_impl<const AS: bool, const CORR: bool, const VOL: bool>(
                     let sj = &e.sfac[j];
                     let mut s = [0.0; 6];
                     // Volume form: (sigma_a / rho_a) / rho_b + (sigma_b / rho_b) / rho_a.
-                    let (wa, wb) = if VOL {
+                    let (mut wa, mut wb) = if VOL {
                         (e.irho[j], e.irho[i])
                     } else {
                         (1.0, 1.0)
                     };
+                    if line {
+                        // A bar of its own acts on its own bar only (equations::bar_line).
+                        let (fa, fb) = bar_line::pair_factors(
+                            e.group[i],
+                            e.group[j],
+                            e.line_c[i],
+                            e.line_c[j],
+                        );
+                        wa *= fa;
+                        wb *= fb;
+                    }
                     for k in 0..6 {
                         s[k] = if VOL {
                             wa * si[k] + wb * sj[k]
@@ -487,6 +547,8 @@ mod tests {
             irho: &irho,
             rs: &[],
             pr2: &[],
+            group: &[],
+            line_c: &[],
         };
         let (mut drho, mut lgrad, mut xsph) = (vec![0.0; m], vec![[0.0; 9]; m], vec![[0.0; 3]; m]);
         let (mut count, mut corr) = (vec![0u32; m], vec![[0.0; 9]; m]);

@@ -53,6 +53,12 @@ impl Solver {
         if rebuild {
             self.nb.build(&ws.pos, &ws.h, n, skin);
         }
+        let lines = !self.d.group.is_empty();
+        if lines && rebuild {
+            // The ghosts of a bar are that bar's (the ghost set changes only here).
+            fill(&mut ws.group, &self.d.group);
+            self.mirrors.extend_scalar(&mut ws.group);
+        }
         let bodies = !self.d.body.is_empty();
         if bodies && rebuild {
             // Bodies meet by contact: their pairs leave the SPH lists for the contact lists. The
@@ -91,6 +97,8 @@ impl Solver {
                 irho: &[],
                 rs: &[],
                 pr2: &[],
+                group: if lines { &ws.group } else { &[] },
+                line_c: &[],
             };
             ws.count.resize(n, 0);
             ws.corr.resize(n, [0.0; 9]);
@@ -111,6 +119,19 @@ impl Solver {
                 &mut ws.pairs,
                 self.code,
             );
+            if lines {
+                ws.line_l.resize(n, [0.0; 9]);
+                ws.line_c.resize(n_ext, 0.0);
+                passes::line_rates(
+                    &ws.pairs,
+                    &ws.count,
+                    &e,
+                    &self.d.axis,
+                    &mut ws.line_l,
+                    &mut ws.line_c[..n],
+                );
+                self.mirrors.refresh_scalar(&mut ws.line_c, n);
+            }
         }
 
         self.pairs += ws.count.iter().map(|&c| c as u64).sum::<u64>();
@@ -122,6 +143,9 @@ impl Solver {
             let hist = HistorySlices::new(&mut st.history, &st.hist_off);
             let (mats, mat, mass, dx) = (&self.materials, &st.mat, &st.mass, self.d.dx);
             let (drho, lgrad) = (&ws.drho, &ws.lgrad);
+            // A bar of its own strains along its own bar; its spin is the neighbourhood's.
+            let line_l: &[[f64; 9]] = if lines { &ws.line_l } else { &[] };
+            let group: &[u8] = &self.d.group;
             let rs_out: &mut [Sym6] = if artificial { &mut ws.rs[..n] } else { &mut [] };
             let eps_as = model.artificial_stress_epsilon;
             (
@@ -162,7 +186,10 @@ impl Solver {
                                     *rho = next;
                                 }
                             }
-                            let (deps, spin) = velocity_gradient::split(&lgrad[i], dt);
+                            let (mut deps, spin) = velocity_gradient::split(&lgrad[i], dt);
+                            if lines && group[i] != 0 {
+                                deps = velocity_gradient::split(&line_l[i], dt).0;
+                            }
                             for k in 0..6 {
                                 strain[k] += deps[k];
                             }
@@ -250,6 +277,8 @@ impl Solver {
                 irho: &ws.irho,
                 rs: &ws.rs,
                 pr2: if corrected { &ws.pr2 } else { &[] },
+                group: if lines { &ws.group } else { &[] },
+                line_c: if lines { &ws.line_c } else { &[] },
             };
             let fm = ForceModel {
                 alpha: self.scene.numerics.viscosity_alpha,

@@ -40,7 +40,7 @@ use rayon::prelude::*;
 use rcsph_exchange::codec::{self, FileKind};
 use rcsph_exchange::frame::rundir;
 use rcsph_exchange::scene::StressForm;
-use rcsph_exchange::scene::{ArtificialStressOn, BodyInteraction};
+use rcsph_exchange::scene::{ArtificialStressOn, BarStrain, BodyInteraction};
 use rcsph_exchange::tensor::{ddot, Sym6};
 use rcsph_exchange::{MaterialInstance, ParticleSet, Scene};
 use serde::{Deserialize, Serialize};
@@ -143,6 +143,11 @@ struct Derived {
     /// Whether any particle is a main bar or a link: with `artificial_stress_on = "bars"` and
     /// none, the artificial stress has no `R` to carry and its pass is skipped.
     any_rebar: bool,
+    /// Under `model.bar_strain = "line"`, each real particle's bar group (0: none; else 1 +
+    /// its tag, for a particle whose material is a bar of its own) and that bar's initial axis;
+    /// empty otherwise (docs/model.md 23).
+    group: Vec<u8>,
+    axis: Vec<[f64; 3]>,
     /// Verlet skin of the neighbour lists.
     skin: f64,
     names: Vec<String>,
@@ -178,6 +183,11 @@ struct Workspace {
     /// Body and penalty stiffness of reals and ghosts (only with contact between bodies).
     body: Vec<u16>,
     k_ext: Vec<f64>,
+    /// Bar groups of reals and ghosts, the bars' own velocity gradients (reals) and axial
+    /// corrections (reals and ghosts), only with `model.bar_strain = "line"`.
+    group: Vec<u8>,
+    line_l: Vec<[f64; 9]>,
+    line_c: Vec<f64>,
 }
 
 /// Sums of one force evaluation.

@@ -151,6 +151,20 @@ impl Solver {
             }
         }
         let mirrors = Mirrors::new(planes).map_err(RunError::Input)?;
+        // The bars of their own (docs/model.md 23): the materials say which.
+        let bar_axis: Vec<Option<[f64; 3]>> = materials.iter().map(|m| m.bar_axis()).collect();
+        let lines =
+            scene.model.bar_strain == BarStrain::Line && bar_axis.iter().any(Option::is_some);
+        let (group, axis) = if lines {
+            (0..state.len())
+                .map(|i| match bar_axis[state.mat[i] as usize] {
+                    Some(a) => (1 + state.tag[i] as u8, a),
+                    None => (0, [0.0; 3]),
+                })
+                .unzip()
+        } else {
+            (Vec::new(), Vec::new())
+        };
         let names = instances.iter().map(|m| m.label()).collect();
         let d = Derived {
             dx,
@@ -165,6 +179,8 @@ impl Solver {
             dt_contact,
             w_dx: kernel::w(dx, h0),
             any_rebar: state.tag.iter().any(|t| t.is_rebar()),
+            group,
+            axis,
             names,
             skin: 0.3 * dx,
         };
