@@ -12,6 +12,7 @@
 #   make -C workflows/study barsteel              12.5 mm with 15 mm steel-only bars
 #   make -C workflows/study composite             12.5 mm with composite D13 bar cells (the reading before 9.19)
 #   make -C workflows/study steel25               25 mm with steel-alone D13 bar cells (as at 16.7 mm and finer)
+#   make -C workflows/study aseps END=0.06         10 mm with model.artificial_stress_epsilon 0.15 (the default 0.3)
 #   make -C workflows/study residual              25 mm to 60 ms: fy x1.25, x1.5, v0 3.11, 2.2 m/s, Cowper-Symonds
 #                                                 steel; the scene and Cowper-Symonds at 16.7 mm; against
 #                                                 Kishi's D1 (residual.py prints the table)
@@ -43,7 +44,7 @@ DXS     ?= 0.025 0.0166666666666667 0.0125
 ETAS    ?= 1.2 1.5
 CFLS    ?= 0.1 0.5
 
-.PHONY: residual resolution eta cfl noerosion rate quarter impactor corrected tensionoff elastic barcells barsteel composite steel25 table figures pareto tools
+.PHONY: residual resolution eta cfl noerosion rate quarter impactor corrected tensionoff elastic barcells barsteel composite steel25 aseps table figures pareto tools
 .SECONDARY:
 .DELETE_ON_ERROR:
 
@@ -127,6 +128,12 @@ composite: $(OUT)/$(call name,0.0125,1.3,0.3)_composite/run/summary.json
 # docs/tradeoffs.md ("Four steel-alone points").
 $(eval $(call case,$(call name,0.025,1.3,0.3)_steel,numerics.dx=0.025 model.steel_cell_fraction=0.2))
 steel25: $(OUT)/$(call name,0.025,1.3,0.3)_steel/run/summary.json
+
+# The 10 mm default with half the artificial stress's epsilon (0.15): at 10 ms it leaves a third
+# of the bars' period-2 zigzag and of the artificial stress's work, the same deflection
+# (docs/validation.md, "The bars' strain and their own length"); to END (0.06 for the residual).
+$(eval $(call case,dx0.01_as0.15,numerics.dx=0.01 model.artificial_stress_epsilon=0.15))
+aseps: $(OUT)/dx0.01_as0.15/run/summary.json
 
 # The corrected kernel gradient (numerics.kernel_correction, docs/model.md 15).
 CORR_DXS ?= 0.025 0.0166666666666667
