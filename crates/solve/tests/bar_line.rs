@@ -18,6 +18,32 @@ struct Lattice {
     vel: Vec<[f64; 3]>,
     rho: Vec<f64>,
     group: Vec<u8>,
+    /// h = 1.3, m = rho (V = 1), sound speed 1.
+    h: Vec<f64>,
+    vol: Vec<f64>,
+    c: Vec<f64>,
+}
+
+impl Lattice {
+    /// The passes' inputs: pass 1's with `sfac` empty, pass 2's with the stress factors, `1 / rho`
+    /// and the bars' corrections.
+    fn ext<'a>(&'a self, sfac: &'a [[f64; 6]], irho: &'a [f64], line_c: &'a [f64]) -> Ext<'a> {
+        Ext {
+            pos: &self.pos,
+            vel: &self.vel,
+            rho: &self.rho,
+            h: &self.h,
+            mass: &self.rho,
+            vol: if sfac.is_empty() { &self.vol } else { &[] },
+            c: &self.c,
+            sfac,
+            irho,
+            rs: &[],
+            pr2: &[],
+            group: &self.group,
+            line_c,
+        }
+    }
 }
 
 fn lattice(vel: impl Fn([f64; 3], bool) -> [f64; 3]) -> Lattice {
@@ -34,11 +60,15 @@ fn lattice(vel: impl Fn([f64; 3], bool) -> [f64; 3]) -> Lattice {
             }
         }
     }
+    let m = pos.len();
     Lattice {
         pos,
         vel: v,
         rho,
         group,
+        h: vec![1.3; m],
+        vol: vec![1.0; m],
+        c: vec![1.0; m],
     }
 }
 
@@ -55,27 +85,9 @@ struct Rated {
 
 fn rates(l: &Lattice) -> Rated {
     let m = l.pos.len();
-    let h = vec![1.3; m];
-    let mass = l.rho.clone(); // V = 1
-    let vol = vec![1.0; m];
-    let c = vec![1.0; m];
     let mut nb = Neighbours::default();
-    nb.build(&l.pos, &h, m, 0.0);
-    let e = Ext {
-        pos: &l.pos,
-        vel: &l.vel,
-        rho: &l.rho,
-        h: &h,
-        mass: &mass,
-        vol: &vol,
-        c: &c,
-        sfac: &[],
-        irho: &[],
-        rs: &[],
-        pr2: &[],
-        group: &l.group,
-        line_c: &[],
-    };
+    nb.build(&l.pos, &l.h, m, 0.0);
+    let e = l.ext(&[], &[], &[]);
     let (mut drho, mut lgrad, mut xsph) = (vec![0.0; m], vec![[0.0; 9]; m], vec![[0.0; 3]; m]);
     let (mut count, mut corr) = (vec![0u32; m], vec![[0.0; 9]; m]);
     let mut pairs = Pairs::default();
@@ -180,24 +192,7 @@ fn the_bars_stress_term_is_conjugate_and_conserves_momentum() {
         .collect();
     let sfac: Vec<[f64; 6]> = (0..m).map(|i| stress[i].map(|s| s / l.rho[i])).collect();
     let irho: Vec<f64> = l.rho.iter().map(|r| 1.0 / r).collect();
-    let h = vec![1.3; m];
-    let mass = l.rho.clone();
-    let c = vec![1.0; m];
-    let e = Ext {
-        pos: &l.pos,
-        vel: &l.vel,
-        rho: &l.rho,
-        h: &h,
-        mass: &mass,
-        vol: &[],
-        c: &c,
-        sfac: &sfac,
-        irho: &irho,
-        rs: &[],
-        pr2: &[],
-        group: &l.group,
-        line_c: &line_c,
-    };
+    let e = l.ext(&sfac, &irho, &line_c);
     let (mut acc, mut visc) = (vec![[0.0; 3]; m], vec![[0.0; 2]; m]);
     let fm = ForceModel {
         alpha: 0.0,
@@ -219,9 +214,9 @@ fn the_bars_stress_term_is_conjugate_and_conserves_momentum() {
         stress_power += w;
         scale_w = scale_w.max(w.abs());
         for k in 0..3 {
-            p[k] += mass[i] * acc[i][k];
-            scale_p = scale_p.max((mass[i] * acc[i][k]).abs());
-            force_power += mass[i] * acc[i][k] * l.vel[i][k];
+            p[k] += l.rho[i] * acc[i][k];
+            scale_p = scale_p.max((l.rho[i] * acc[i][k]).abs());
+            force_power += l.rho[i] * acc[i][k] * l.vel[i][k];
         }
     }
     for k in 0..3 {
