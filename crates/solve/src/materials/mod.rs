@@ -291,22 +291,20 @@ pub fn build(
 ) -> Box<dyn Material> {
     use rcsph_exchange::scene::MaterialSpec;
     let s = instance.scale;
-    match matrix {
-        // A steel-alone bar cell as a bar along its axis (docs/model.md 23).
-        None => match (&instance.spec, instance.bar_axis) {
-            (MaterialSpec::VonMises(v), Some(axis)) if switches.bar_strain == BarStrain::Line => {
+    // The instance as a bar along its axis, where `wanted` and it is von Mises steel with one.
+    let as_bar = |wanted: bool| -> Box<dyn Material> {
+        match (&instance.spec, instance.bar_axis) {
+            (MaterialSpec::VonMises(v), Some(axis)) if wanted => {
                 Box::new(axial_bar::AxialBar::new(&von_mises_params(v, s), axis))
             }
             _ => build_spec(&instance.spec, s, switches),
-        },
+        }
+    };
+    match matrix {
+        // A steel-alone bar cell (docs/model.md 23).
+        None => as_bar(switches.bar_strain == BarStrain::Line),
         Some(m) => {
-            let bar = match (&instance.spec, instance.bar_axis) {
-                (MaterialSpec::VonMises(v), Some(axis)) if switches.axial_bars => {
-                    Box::new(axial_bar::AxialBar::new(&von_mises_params(v, s), axis))
-                        as Box<dyn Material>
-                }
-                _ => build_spec(&instance.spec, s, switches),
-            };
+            let bar = as_bar(switches.axial_bars);
             Box::new(composite::Composite::new(
                 bar,
                 build_spec(m, 1.0 - s, switches),
