@@ -197,6 +197,19 @@ extreme_test!(
     Some(0.001)
 );
 
+// The bars' hourglass springs (docs/model.md 24) at the suite's speed, and at the top of their
+// range at 50 m/s.
+extreme_test!(
+    bars_with_hourglass_control,
+    ["model.bar_hourglass=1.0"],
+    None
+);
+extreme_test!(
+    stiffest_bar_hourglass_at_50_mps,
+    ["model.bar_hourglass=10.0", "impactor.velocity=50.0"],
+    Some(0.001)
+);
+
 // An impactor made of particles meeting the beam by contact between bodies (docs/model.md 17),
 // at the suite's speed and at 50 m/s.
 extreme_test!(

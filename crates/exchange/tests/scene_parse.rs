@@ -123,6 +123,28 @@ fn bar_strain_line_needs_the_volume_form_and_round_trips() {
     assert_eq!(e.key, "model.bar_strain", "{e}");
 }
 
+/// docs/model.md 24: the bars' hourglass factor is left out of the written scene when off,
+/// round-trips when on, and outside 0..10 is refused with the key, the value and the range.
+#[test]
+fn bar_hourglass_round_trips_and_is_bounded() {
+    let with = |extra: &[&str]| {
+        let sets: Vec<String> = extra.iter().map(|s| s.to_string()).collect();
+        Scene::from_file(&k2000(), &sets)
+    };
+    let s = with(&[]).unwrap();
+    assert_eq!(s.model.bar_hourglass, 0.0);
+    assert!(!s.to_toml_string().contains("bar_hourglass"));
+    let s = with(&["model.bar_hourglass=1.5"]).unwrap();
+    let text = s.to_toml_string();
+    assert!(text.contains("bar_hourglass = 1.5"), "{text}");
+    assert_eq!(Scene::from_toml_str(&text, "roundtrip", &[]).unwrap(), s);
+    for bad in ["-0.1", "11", "nan"] {
+        let e = with(&[&format!("model.bar_hourglass={bad}")]).unwrap_err();
+        assert_eq!(e.key, "model.bar_hourglass", "{e}");
+        assert!(e.to_string().contains("0 (off, the default) to 10"), "{e}");
+    }
+}
+
 /// docs/model.md 22: the steel's Cowper-Symonds law takes both parameters or neither, each
 /// positive, and goes through `--set` and the embedded scene's round trip.
 #[test]

@@ -177,6 +177,21 @@ impl Mirrors {
         ok
     }
 
+    /// Appends the ghosts' copies of points of the reals (reference positions), reflected in
+    /// the ghosts' planes as `build` reflects the current positions.
+    pub fn extend_points(&self, v: &mut Vec<[f64; 3]>) {
+        for (&s, &set) in self.source.iter().zip(&self.sets) {
+            let mut q = v[s as usize];
+            for (k, plane) in self.planes.iter().enumerate() {
+                if set & (1 << k) != 0 {
+                    let a = plane.axis.index();
+                    q[a] = 2.0 * plane.at - q[a];
+                }
+            }
+            v.push(q);
+        }
+    }
+
     /// Appends the ghosts' copies of a scalar per-particle array.
     pub fn extend_scalar<T: Copy>(&self, v: &mut Vec<T>) {
         for &s in &self.source {

@@ -185,6 +185,10 @@ pub enum BarStrain {
     Line,
 }
 
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
+}
+
 impl BarStrain {
     fn is_default(&self) -> bool {
         *self == BarStrain::default()
@@ -234,6 +238,12 @@ pub struct Model {
     /// written scene at its default, so files without the option read as before.
     #[serde(skip_serializing_if = "BarStrain::is_default")]
     pub bar_strain: BarStrain,
+    /// Hourglass stiffness factor `gamma` of the bars' own pairs (docs/model.md 24): a pair of
+    /// particles of one bar, along it, whose length departs from what the two particles' own
+    /// stretch of the bar predicts, is pulled back by a spring of `gamma` times the SPH
+    /// stiffness of the pair. 0 (the default) is off and left out of the written scene.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub bar_hourglass: f64,
     /// How the beam and the bodies act on each other.
     pub body_interaction: BodyInteraction,
     /// Plane strain across this axis: no particle moves along it. For a slab between two
@@ -264,6 +274,7 @@ impl Default for Model {
             axial_bars: true,
             steel_cell_fraction: 0.3,
             bar_strain: BarStrain::Neighbourhood,
+            bar_hourglass: 0.0,
             body_interaction: BodyInteraction::Kernel,
             plane_strain: None,
         }

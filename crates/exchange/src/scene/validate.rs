@@ -211,6 +211,13 @@ impl Checker<'_> {
                 ));
             }
         }
+        self.within(
+            "model.bar_hourglass",
+            m.bar_hourglass,
+            0.0,
+            10.0,
+            "a number from 0 (off, the default) to 10",
+        )?;
         if let Some(axis) = m.plane_strain {
             let planes = self.scene.symmetry_planes.iter().filter(|p| p.axis == axis);
             let sides: Vec<_> = planes.map(|p| p.keep).collect();

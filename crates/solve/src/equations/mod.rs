@@ -8,6 +8,7 @@ pub mod artificial_stress;
 pub mod average_velocity;
 pub mod bar_line;
 pub mod continuity;
+pub mod hourglass;
 pub mod kernel_correction;
 pub mod momentum;
 pub mod velocity_gradient;

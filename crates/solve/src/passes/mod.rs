@@ -22,8 +22,8 @@
 mod lanes;
 
 use crate::equations::{
-    artificial_stress, average_velocity, bar_line, continuity, dot, kernel_correction, momentum,
-    sub, velocity_gradient, viscosity,
+    artificial_stress, average_velocity, bar_line, continuity, dot, hourglass, kernel_correction,
+    momentum, sub, velocity_gradient, viscosity,
 };
 use crate::kernel;
 use crate::neighbours::Neighbours;
@@ -113,6 +113,33 @@ pub struct Ext<'a> {
     /// bar of its own) and, in pass 2, its axial correction `c` (`equations::bar_line`).
     pub group: &'a [u8],
     pub line_c: &'a [f64],
+}
+
+/// Inputs of the bars' hourglass control (`equations::hourglass`).
+#[derive(Clone, Copy)]
+pub struct Hourglass<'a> {
+    pub gamma: f64,
+    /// Bar group of reals and ghosts (0: not a bar; else 1 + its tag).
+    pub group: &'a [u8],
+    /// Each real particle's bar axis (unit; zero where not a bar).
+    pub axis: &'a [[f64; 3]],
+    /// Initial positions of reals and ghosts.
+    pub pos0: &'a [[f64; 3]],
+    /// The bars' stretch `lambda` of reals and ghosts ([`bar_stretch`]; pass 2 only).
+    pub stretch: &'a [f64],
+}
+
+impl Hourglass<'_> {
+    /// Whether b is a's bar neighbour along the bar, and their reference separation.
+    #[inline]
+    fn pair(&self, a: usize, b: usize) -> Option<[f64; 3]> {
+        let g = self.group[a];
+        if g == 0 || self.group[b] != g {
+            return None;
+        }
+        let x0 = sub(&self.pos0[a], &self.pos0[b]);
+        hourglass::along(&x0, &self.axis[a]).then_some(x0)
+    }
 }
 
 /// Outputs of pass 1 for the real particles.
@@ -331,6 +358,87 @@ pub fn line_rates(
             }
             *ci = bar_line::axial_correction(&mm, &axis[i]);
             *li = lg.map(|v| *ci * v);
+        });
+}
+
+/// The stretch `lambda` of each real bar particle along its bar, from pass 1's pairs
+/// (`equations::hourglass`); 1 for the others.
+pub fn bar_stretch(pairs: &Pairs, count: &[u32], e: &Ext, hg: &Hourglass, out: &mut [f64]) {
+    out.par_iter_mut()
+        .enumerate()
+        .with_min_len(MIN_LEN)
+        .for_each(|(i, lambda)| {
+            *lambda = 1.0;
+            if hg.group[i] == 0 {
+                return;
+            }
+            let (mut num, mut den) = (0.0, 0.0);
+            let slots = i * pairs.stride..i * pairs.stride + count[i] as usize;
+            for &j in &pairs.j[slots] {
+                let j = j as usize;
+                let Some(x0) = hg.pair(i, j) else {
+                    continue;
+                };
+                let x = sub(&e.pos[i], &e.pos[j]);
+                let r = dot(&x, &x).sqrt();
+                let w = kernel::w(r, 0.5 * (e.h[i] + e.h[j]));
+                let (p, q) = hourglass::stretch_terms(w, r, dot(&x0, &x0).sqrt());
+                num += p;
+                den += q;
+            }
+            *lambda = hourglass::stretch(num, den);
+        });
+}
+
+/// After pass 2: adds the bars' hourglass springs (`equations::hourglass`) to the accelerations
+/// of the real bar particles, and their power to the artificial-stress power `visc[.][1]` (the
+/// springs store energy as that stress does). `e` is pass 2's, `hg.stretch` [`bar_stretch`]'s.
+pub fn bar_hourglass(
+    pairs: &Pairs,
+    count: &[u32],
+    e: &Ext,
+    hg: &Hourglass,
+    acc: &mut [[f64; 3]],
+    visc: &mut [[f64; 2]],
+) {
+    acc.par_iter_mut()
+        .zip(visc.par_iter_mut())
+        .enumerate()
+        .with_min_len(MIN_LEN)
+        .for_each(|(i, (a_out, p_out))| {
+            if hg.group[i] == 0 {
+                return;
+            }
+            let (pi, rhoi, ci) = (e.pos[i], e.rho[i], e.c[i]);
+            let mut a = [0.0; 3];
+            let slots = i * pairs.stride..i * pairs.stride + count[i] as usize;
+            for &j in &pairs.j[slots] {
+                let j = j as usize;
+                let Some(x0) = hg.pair(i, j) else {
+                    continue;
+                };
+                let x = sub(&pi, &e.pos[j]);
+                let r = dot(&x, &x).sqrt();
+                let m_ab = 0.5 * (rhoi * ci * ci + e.rho[j] * e.c[j] * e.c[j]);
+                let da = hourglass::acceleration(
+                    hg.gamma,
+                    &x,
+                    r,
+                    dot(&x0, &x0).sqrt(),
+                    kernel::w(r, 0.5 * (e.h[i] + e.h[j])),
+                    (hg.stretch[i], hg.stretch[j]),
+                    m_ab,
+                    e.mass[j] / e.rho[j],
+                    rhoi,
+                );
+                for k in 0..3 {
+                    a[k] += da[k];
+                }
+            }
+            for k in 0..3 {
+                a_out[k] += a[k];
+            }
+            p_out[1] += e.mass[i] * dot(&e.vel[i], &a);
         });
 }
 

@@ -59,6 +59,14 @@ impl Solver {
             fill(&mut ws.group, &self.d.group);
             self.mirrors.extend_scalar(&mut ws.group);
         }
+        let hourglass = !self.d.hg_group.is_empty();
+        if hourglass && rebuild {
+            // The ghosts of a bar are that bar's, at their sources' mirrored initial positions.
+            fill(&mut ws.hg_group, &self.d.hg_group);
+            self.mirrors.extend_scalar(&mut ws.hg_group);
+            fill(&mut ws.pos0, &st.pos0);
+            self.mirrors.extend_points(&mut ws.pos0);
+        }
         let bodies = !self.d.body.is_empty();
         if bodies && rebuild {
             // Bodies meet by contact: their pairs leave the SPH lists for the contact lists. The
@@ -131,6 +139,18 @@ impl Solver {
                     &mut ws.line_c[..n],
                 );
                 self.mirrors.refresh_scalar(&mut ws.line_c, n);
+            }
+            if hourglass {
+                let hg = passes::Hourglass {
+                    gamma: model.bar_hourglass,
+                    group: &ws.hg_group,
+                    axis: &self.d.hg_axis,
+                    pos0: &ws.pos0,
+                    stretch: &[],
+                };
+                ws.stretch.resize(n_ext, 1.0);
+                passes::bar_stretch(&ws.pairs, &ws.count, &e, &hg, &mut ws.stretch[..n]);
+                self.mirrors.refresh_scalar(&mut ws.stretch, n);
             }
         }
 
@@ -294,6 +314,16 @@ impl Solver {
                 &mut ws.visc,
                 self.code,
             );
+            if hourglass {
+                let hg = passes::Hourglass {
+                    gamma: model.bar_hourglass,
+                    group: &ws.hg_group,
+                    axis: &self.d.hg_axis,
+                    pos0: &ws.pos0,
+                    stretch: &ws.stretch,
+                };
+                passes::bar_hourglass(&ws.pairs, &ws.count, &e, &hg, &mut st.acc, &mut ws.visc);
+            }
         }
 
         // Contact and gravity.

@@ -165,6 +165,16 @@ impl Solver {
         } else {
             (Vec::new(), Vec::new())
         };
+        let (hg_group, hg_axis) = if scene.model.bar_hourglass > 0.0 {
+            (0..state.len())
+                .map(|i| match instances[state.mat[i] as usize].bar_axis {
+                    Some(a) if state.tag[i].is_rebar() => (1 + state.tag[i] as u8, a),
+                    _ => (0, [0.0; 3]),
+                })
+                .unzip()
+        } else {
+            (Vec::new(), Vec::new())
+        };
         let names = instances.iter().map(|m| m.label()).collect();
         let d = Derived {
             dx,
@@ -181,6 +191,8 @@ impl Solver {
             any_rebar: state.tag.iter().any(|t| t.is_rebar()),
             group,
             axis,
+            hg_group,
+            hg_axis,
             names,
             skin: 0.3 * dx,
         };
