@@ -280,6 +280,22 @@ mod tests {
             ]
         );
         assert_eq!(m.axes, vec![1, 2, 3, 2]);
+        // Other points of the same particles (their initial positions) go to their ghosts
+        // through the same planes: here the positions themselves, so the ghosts' own.
+        let mut refs = pos[..3].to_vec();
+        m.extend_points(&mut refs);
+        assert_eq!(refs, pos);
+        let mut moved = vec![[1.5, 2.0, 7.0], [3.0, 0.25, -1.0], [9.0, 9.0, 9.0]];
+        m.extend_points(&mut moved);
+        assert_eq!(
+            &moved[3..],
+            &[
+                [-1.5, 2.0, 7.0],
+                [1.5, -2.0, 7.0],
+                [-1.5, -2.0, 7.0],
+                [3.0, -0.25, -1.0]
+            ]
+        );
         // Reflecting twice in x and once in y keeps xy (two normal indices) and flips the rest.
         assert_eq!(
             reflect_sym(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0], 3),

@@ -130,15 +130,24 @@ pub struct Hourglass<'a> {
 }
 
 impl Hourglass<'_> {
-    /// Whether b is a's bar neighbour along the bar, and their reference separation.
-    #[inline]
-    fn pair(&self, a: usize, b: usize) -> Option<[f64; 3]> {
+    /// Real particle a's bar neighbours along its bar among pass 1's pairs, in list order, each
+    /// with the pair's initial separation `X_a - X_b`.
+    fn bar_pairs<'s>(
+        &'s self,
+        pairs: &'s Pairs,
+        count: &[u32],
+        a: usize,
+    ) -> impl Iterator<Item = (usize, [f64; 3])> + 's {
         let g = self.group[a];
-        if g == 0 || self.group[b] != g {
-            return None;
-        }
-        let x0 = sub(&self.pos0[a], &self.pos0[b]);
-        hourglass::along(&x0, &self.axis[a]).then_some(x0)
+        let slots = a * pairs.stride..a * pairs.stride + count[a] as usize;
+        pairs.j[slots].iter().filter_map(move |&b| {
+            let b = b as usize;
+            if g == 0 || self.group[b] != g {
+                return None;
+            }
+            let x0 = sub(&self.pos0[a], &self.pos0[b]);
+            hourglass::along(&x0, &self.axis[a]).then_some((b, x0))
+        })
     }
 }
 
@@ -373,12 +382,7 @@ pub fn bar_stretch(pairs: &Pairs, count: &[u32], e: &Ext, hg: &Hourglass, out: &
                 return;
             }
             let (mut num, mut den) = (0.0, 0.0);
-            let slots = i * pairs.stride..i * pairs.stride + count[i] as usize;
-            for &j in &pairs.j[slots] {
-                let j = j as usize;
-                let Some(x0) = hg.pair(i, j) else {
-                    continue;
-                };
+            for (j, x0) in hg.bar_pairs(pairs, count, i) {
                 let x = sub(&e.pos[i], &e.pos[j]);
                 let r = dot(&x, &x).sqrt();
                 let w = kernel::w(r, 0.5 * (e.h[i] + e.h[j]));
@@ -411,12 +415,7 @@ pub fn bar_hourglass(
             }
             let (pi, rhoi, ci) = (e.pos[i], e.rho[i], e.c[i]);
             let mut a = [0.0; 3];
-            let slots = i * pairs.stride..i * pairs.stride + count[i] as usize;
-            for &j in &pairs.j[slots] {
-                let j = j as usize;
-                let Some(x0) = hg.pair(i, j) else {
-                    continue;
-                };
+            for (j, x0) in hg.bar_pairs(pairs, count, i) {
                 let x = sub(&pi, &e.pos[j]);
                 let r = dot(&x, &x).sqrt();
                 let m_ab = 0.5 * (rhoi * ci * ci + e.rho[j] * e.c[j] * e.c[j]);

@@ -60,6 +60,14 @@ impl Solver {
             self.mirrors.extend_scalar(&mut ws.group);
         }
         let hourglass = !self.d.hg_group.is_empty();
+        let hg_axis = &self.d.hg_axis;
+        let springs = |group, pos0, stretch| passes::Hourglass {
+            gamma: model.bar_hourglass,
+            group,
+            axis: hg_axis,
+            pos0,
+            stretch,
+        };
         if hourglass && rebuild {
             // The ghosts of a bar are that bar's, at their sources' mirrored initial positions.
             fill(&mut ws.hg_group, &self.d.hg_group);
@@ -141,14 +149,8 @@ impl Solver {
                 self.mirrors.refresh_scalar(&mut ws.line_c, n);
             }
             if hourglass {
-                let hg = passes::Hourglass {
-                    gamma: model.bar_hourglass,
-                    group: &ws.hg_group,
-                    axis: &self.d.hg_axis,
-                    pos0: &ws.pos0,
-                    stretch: &[],
-                };
                 ws.stretch.resize(n_ext, 1.0);
+                let hg = springs(&ws.hg_group, &ws.pos0, &[]);
                 passes::bar_stretch(&ws.pairs, &ws.count, &e, &hg, &mut ws.stretch[..n]);
                 self.mirrors.refresh_scalar(&mut ws.stretch, n);
             }
@@ -315,13 +317,7 @@ impl Solver {
                 self.code,
             );
             if hourglass {
-                let hg = passes::Hourglass {
-                    gamma: model.bar_hourglass,
-                    group: &ws.hg_group,
-                    axis: &self.d.hg_axis,
-                    pos0: &ws.pos0,
-                    stretch: &ws.stretch,
-                };
+                let hg = springs(&ws.hg_group, &ws.pos0, &ws.stretch);
                 passes::bar_hourglass(&ws.pairs, &ws.count, &e, &hg, &mut st.acc, &mut ws.visc);
             }
         }
