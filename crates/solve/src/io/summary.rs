@@ -77,10 +77,11 @@ pub fn artificial_stress_warnings(work: f64, input: f64) -> Vec<String> {
         return Vec::new();
     }
     vec![format!(
-        "the artificial stress did {work:.4e} J of work on the particles, {:.1} % of the input \
-         energy ({input:.4e} J; warned beyond {:.0} %): that energy came from (or went to) a \
+        "the artificial stress (with the bars' hourglass springs where model.bar_hourglass is \
+         on) did {work:.4e} J of work on the particles, {:.1} % of the input energy \
+         ({input:.4e} J; warned beyond {:.0} %): that energy came from (or went to) a \
          numerical term, not the load or the materials, and energy_error does not show it \
-         (history.csv's artificial_stress_j; docs/model.md 9.13)",
+         (history.csv's artificial_stress_j; docs/model.md 9.13 and 24)",
         100.0 * work / input,
         100.0 * ARTIFICIAL_STRESS_WORK_SHARE
     )]
