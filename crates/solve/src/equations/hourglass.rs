@@ -20,7 +20,9 @@
 //! `M_ab = (rho_a c_a^2 + rho_b c_b^2) / 2` the pair's P-wave modulus: zero for a bar stretched
 //! uniformly, antisymmetric and central, so momentum and angular momentum are kept. It is a
 //! spring, not a damper: a pairing that has drifted in slowly is pushed back too. Its work is
-//! booked with the artificial stress's (stored energy).
+//! booked with the artificial stress's (stored energy). In the 10 mm K2000 beam they remove the
+//! zigzag and halve the stress-free lengthening, and the residual deflection stays where it was
+//! (docs/model.md 24): the zigzag was not its cause.
 
 use super::dot;
 
@@ -135,6 +137,23 @@ mod tests {
         let total: f64 = acc.iter().sum();
         let scale = acc.iter().fold(0.0f64, |m, a| m.max(a.abs()));
         assert!(total.abs() < 1e-14 * scale, "net force {total}");
+    }
+
+    /// docs/model.md 24's scale: with gamma = 1 the spring of a pair at dx (V = dx^3, h = 1.3 dx,
+    /// M the P-wave modulus of a steel of nu = 0.3) is 0.089 of the bar particle's axial
+    /// stiffness E dx^2 / dx, from the force of a small length error.
+    #[test]
+    fn a_pair_spring_at_dx_is_about_a_tenth_of_the_bars_axial_stiffness() {
+        let (e_mod, nu) = (202e9, 0.3);
+        let m = e_mod * (1.0 - nu) / ((1.0 + nu) * (1.0 - 2.0 * nu));
+        let de = 1e-6;
+        let (r, r0) = (1.0 + de, 1.0);
+        let w = kernel::w(r, 1.3);
+        let a = acceleration(1.0, &[r, 0.0, 0.0], r, r0, w, (1.0, 1.0), m, 1.0, 1.0);
+        // Force on a (m_a = rho_a V_a = 1) per unit length error, against E A / dx with dx = 1.
+        let ratio = -a[0] / de / e_mod;
+        println!("pair spring / (E A / dx) = {ratio:.4}");
+        assert!((ratio - 0.0885).abs() < 5e-4, "{ratio}");
     }
 
     #[test]
