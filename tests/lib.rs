@@ -78,6 +78,50 @@ pub fn column(run_dir: &Path, name: &str) -> Vec<f64> {
     rows.iter().map(|r| r[k]).collect()
 }
 
+/// The z-impulse balance of a run, from its history and its particle set (N s).
+#[derive(Debug, Clone, Copy)]
+pub struct ImpulseBalance {
+    /// The impactor's momentum change.
+    pub impactor_dp: f64,
+    /// That change less the contact impulse and the impactor's weight's.
+    pub impactor_residual: f64,
+    /// The whole system's (beam + impactor) change less the support impulse and the total
+    /// weight's.
+    pub system_residual: f64,
+}
+
+/// The impactor's momentum change is the contact impulse plus its weight's; the whole
+/// system's is the support impulse plus the total weight's. The forces are sampled every
+/// `output.history_every` and integrated by the trapezoid rule, which misses the sharpest
+/// contact spikes, so the residuals are small, not zero.
+pub fn impulse_balance(run: &Path, particles: &Path) -> ImpulseBalance {
+    let t = column(run, "time_s");
+    let p_imp = column(run, "impactor_momentum_z");
+    let v_imp = column(run, "impactor_vel_mps");
+    let p_beam = column(run, "momentum_z");
+    let integral = |f: &[f64]| -> f64 {
+        (1..t.len())
+            .map(|k| 0.5 * (f[k] + f[k - 1]) * (t[k] - t[k - 1]))
+            .sum()
+    };
+    let set: rcsph_exchange::ParticleSet =
+        rcsph_exchange::codec::read_file(rcsph_exchange::FileKind::ParticleSet, particles).unwrap();
+    let m_imp = p_imp[0] / v_imp[0]; // the impactor's share in this symmetry model
+    let n = t.len() - 1;
+    let g = 9.81;
+    let dp_imp = p_imp[n] - p_imp[0];
+    let dp_sys = dp_imp + p_beam[n] - p_beam[0];
+    let weight_impulse = |m: f64| m * g * t[n];
+    ImpulseBalance {
+        impactor_dp: dp_imp,
+        impactor_residual: dp_imp
+            - (integral(&column(run, "impact_force_n")) - weight_impulse(m_imp)),
+        system_residual: dp_sys
+            - (integral(&column(run, "support_force_n"))
+                - weight_impulse(set.total_mass() + m_imp)),
+    }
+}
+
 /// The energy-balance SDOF estimates of ../shared/refdata D3 for a simply supported RC beam
 /// struck at mid-span, from the scene's section, bars and materials.
 #[derive(Debug, Clone, Copy)]

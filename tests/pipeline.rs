@@ -202,34 +202,17 @@ fn quick_workflow_runs_end_to_end_and_balances() {
     println!("max energy error {max_err:.3e}");
     assert!(max_err < 0.05, "energy error {max_err}");
 
-    // Impulse balance in z. The impactor's momentum change is the contact impulse plus its weight;
-    // the whole system's (beam + impactor) is the support impulse plus the total weight. The
-    // forces are sampled every output.history_every and integrated by the trapezoid rule, which
-    // misses the sharpest contact spikes: hence the tolerances.
-    let t = column(&run, "time_s");
-    let p_imp = column(&run, "impactor_momentum_z");
-    let v_imp = column(&run, "impactor_vel_mps");
-    let p_beam = column(&run, "momentum_z");
-    let integral = |f: &[f64]| -> f64 {
-        (1..t.len())
-            .map(|k| 0.5 * (f[k] + f[k - 1]) * (t[k] - t[k - 1]))
-            .sum()
-    };
-    let f_imp = column(&run, "impact_force_n");
-    let f_sup = column(&run, "support_force_n");
+    // Impulse balance in z (`impulse_balance`: trapezoid sums of the sampled forces, hence
+    // the tolerances).
+    let b = impulse_balance(&run, &out.join("quick/particles.bin"));
     let set: rcsph_exchange::ParticleSet = rcsph_exchange::codec::read_file(
         rcsph_exchange::FileKind::ParticleSet,
         &out.join("quick/particles.bin"),
     )
     .unwrap();
-    let m_imp = p_imp[0] / v_imp[0]; // the impactor's share in this symmetry model
-    let n = t.len() - 1;
-    let g = 9.81;
-    let dp_imp = p_imp[n] - p_imp[0];
-    let imp_residual = dp_imp - (integral(&f_imp) - m_imp * g * t[n]);
-    let dp_sys = dp_imp + p_beam[n] - p_beam[0];
-    let sys_residual = dp_sys - (integral(&f_sup) - (set.total_mass() + m_imp) * g * t[n]);
-    println!("impactor dp {dp_imp:.2} N s (residual {imp_residual:.3e}); system dp {dp_sys:.2} N s (residual {sys_residual:.3e})");
+    let (dp_imp, imp_residual, sys_residual) =
+        (b.impactor_dp, b.impactor_residual, b.system_residual);
+    println!("impactor dp {dp_imp:.2} N s (residual {imp_residual:.3e}); system residual {sys_residual:.3e} N s");
     assert!(
         imp_residual.abs() < 0.01 * dp_imp.abs(),
         "impactor impulse off by {imp_residual}"

@@ -98,7 +98,7 @@ $(OUT)/residual_$(1)/particles.bin: $(SCENE) | tools
 $(OUT)/residual_$(1)/run/summary.json: $(OUT)/residual_$(1)/particles.bin
 	$(ROOT)/workflows/solve-or-resume.sh $(BIN)/rcsph-solve $$< $$(@D) --threads $(THREADS) --quiet
 endef
-RESID_CASES := base fy1.25 fy1.5 v3.11 v2.2 cs40.4_5 steel steel_line dx16.7_base dx16.7_cs40.4_5 dx16.7_line
+RESID_CASES := base fy1.25 fy1.5 v3.11 v2.2 cs40.4_5 steel steel_line dx16.7_base dx16.7_cs40.4_5 dx16.7_line dx16.7_hg1 dx16.7_cs40.4_5_hg1
 $(eval $(call rcase,base,))
 $(eval $(call rcase,fy1.25,materials.steel.yield_stress=457.5e6))
 $(eval $(call rcase,fy1.5,materials.steel.yield_stress=549e6))
@@ -114,6 +114,11 @@ $(eval $(call rcase,steel_line,model.steel_cell_fraction=0.2 model.bar_strain=li
 $(eval $(call rcase,dx16.7_base,numerics.dx=0.0166666666666667))
 $(eval $(call rcase,dx16.7_cs40.4_5,numerics.dx=0.0166666666666667 materials.steel.cowper_symonds_c=40.4 materials.steel.cowper_symonds_p=5))
 $(eval $(call rcase,dx16.7_line,numerics.dx=0.0166666666666667 model.bar_strain=line))
+# The bars' hourglass springs in place of the artificial stress (docs/model.md 24), without and
+# with the rate law: does a bar without the period-2 zigzag keep whole under the law?
+HG1 := model.artificial_stress=false model.bar_hourglass=1
+$(eval $(call rcase,dx16.7_hg1,numerics.dx=0.0166666666666667 $(HG1)))
+$(eval $(call rcase,dx16.7_cs40.4_5_hg1,numerics.dx=0.0166666666666667 $(HG1) materials.steel.cowper_symonds_c=40.4 materials.steel.cowper_symonds_p=5))
 residual: $(foreach c,$(RESID_CASES),$(OUT)/residual_$(c)/run/summary.json)
 	python3 residual.py $(OUT) $(BIN)/rcsph-solve
 

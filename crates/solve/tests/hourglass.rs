@@ -77,7 +77,7 @@ impl<'a> Block<'a> {
 fn accelerations(pos0: &[[f64; 3]], pos: &[[f64; 3]], bar: &[bool], gamma: f64) -> Vec<[f64; 3]> {
     let m = pos.len();
     let b = Block::new(pos, bar);
-    let group: Vec<u8> = bar.iter().map(|&b| if b { 2 } else { 0 }).collect();
+    let group: Vec<u32> = bar.iter().map(|&b| if b { 2 } else { 0 }).collect();
     let axis: Vec<[f64; 3]> = bar
         .iter()
         .map(|&b| if b { [1.0, 0.0, 0.0] } else { [0.0; 3] })

@@ -119,8 +119,10 @@ pub struct Ext<'a> {
 #[derive(Clone, Copy)]
 pub struct Hourglass<'a> {
     pub gamma: f64,
-    /// Bar group of reals and ghosts (0: not a bar; else 1 + its tag).
-    pub group: &'a [u8],
+    /// Bar group of reals and ghosts (0: not a bar; else 1 + its material instance, so that
+    /// the two particles of a pair share one axis and each finds the other: a link's legs are
+    /// instances of their own, and a corner pair between two legs is no pair here).
+    pub group: &'a [u32],
     /// Each real particle's bar axis (unit; zero where not a bar).
     pub axis: &'a [[f64; 3]],
     /// Initial positions of reals and ghosts.

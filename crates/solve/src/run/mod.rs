@@ -149,9 +149,9 @@ struct Derived {
     group: Vec<u8>,
     axis: Vec<[f64; 3]>,
     /// With `model.bar_hourglass > 0`, each real particle's bar group for the hourglass control
-    /// (0: none; else 1 + its tag, for a rebar particle whose material instance runs along an
-    /// axis) and that axis; empty otherwise (docs/model.md 24).
-    hg_group: Vec<u8>,
+    /// (0: none; else 1 + its material instance, for a rebar particle whose instance runs along
+    /// an axis) and that axis; empty otherwise (docs/model.md 24).
+    hg_group: Vec<u32>,
     hg_axis: Vec<[f64; 3]>,
     /// Verlet skin of the neighbour lists.
     skin: f64,
@@ -195,7 +195,7 @@ struct Workspace {
     line_c: Vec<f64>,
     /// The hourglass control's groups and initial positions (reals and ghosts) and the bars'
     /// stretch, only with `model.bar_hourglass > 0`.
-    hg_group: Vec<u8>,
+    hg_group: Vec<u32>,
     pos0: Vec<[f64; 3]>,
     stretch: Vec<f64>,
 }

@@ -168,7 +168,10 @@ impl Solver {
         let (hg_group, hg_axis) = if scene.model.bar_hourglass > 0.0 {
             (0..state.len())
                 .map(|i| match instances[state.mat[i] as usize].bar_axis {
-                    Some(a) if state.tag[i].is_rebar() => (1 + state.tag[i] as u8, a),
+                    // One group per instance, not per tag: a link's vertical and horizontal
+                    // legs share the tag, and a pair across a corner would be along one
+                    // particle's axis and not the other's, a force without its reaction.
+                    Some(a) if state.tag[i].is_rebar() => (1 + state.mat[i] as u32, a),
                     _ => (0, [0.0; 3]),
                 })
                 .unzip()

@@ -1,0 +1,58 @@
+//! The bars' hourglass springs (`model.bar_hourglass`, docs/model.md 24) keep momentum in a
+//! beam with links, as a user runs it: the z-impulse balance of the whole system closes.
+//!
+//! A link's vertical and horizontal legs are steel of one tag but of two material instances
+//! with two axes. Until 2026-12-24 the springs grouped bar particles by tag, so a pair across a
+//! corner of a link was along one particle's axis and not the other's: one side felt a spring,
+//! the other not, a force without its reaction. In this scene that left the system's momentum
+//! 2.1 N s (3.1 % of the impactor's momentum change) off its impulses by 8 ms, and the 16.7 mm
+//! K2000 half model 634 N s by 40 ms; per instance it is 0.03 N s (0.05 %), the trapezoid sums'
+//! error (0.05 N s with the springs off).
+
+use rcsph_e2e::*;
+
+#[test]
+fn the_springs_keep_momentum_in_a_beam_with_links() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("p.bin");
+    let scene = root().join("tests/scenes/small-beam-links.toml");
+    run_ok(
+        "rcsph-prep",
+        &[
+            scene.to_str().unwrap(),
+            "-o",
+            p.to_str().unwrap(),
+            "--set",
+            "numerics.dx=0.0125",
+            "--set",
+            "model.bar_hourglass=1",
+        ],
+    );
+    let run = dir.path().join("run");
+    run_ok(
+        "rcsph-solve",
+        &[
+            p.to_str().unwrap(),
+            "-o",
+            run.to_str().unwrap(),
+            "--end-time",
+            "0.008",
+            "--threads",
+            "2",
+            "--quiet",
+        ],
+    );
+    let b = impulse_balance(&run, &p);
+    println!("{b:?}");
+    assert!(
+        b.impactor_residual.abs() < 0.01 * b.impactor_dp.abs(),
+        "impactor impulse off by {} N s",
+        b.impactor_residual
+    );
+    assert!(
+        b.system_residual.abs() < 0.005 * b.impactor_dp.abs(),
+        "system momentum off its impulses by {} N s (impactor dp {} N s)",
+        b.system_residual,
+        b.impactor_dp
+    );
+}
