@@ -34,6 +34,8 @@ CASES = [
     ("dx16.7_base", "the scene at 16.7 mm"),
     ("dx16.7_cs40.4_5", "Cowper-Symonds steel at 16.7 mm"),
     ("dx16.7_line", "bars straining along their own line at 16.7 mm"),
+    ("dx16.7_hg1", "hourglass springs on the bars, no artificial stress, at 16.7 mm"),
+    ("dx16.7_cs40.4_5_hg1", "the springs and the Cowper-Symonds steel at 16.7 mm"),
 ]
 
 

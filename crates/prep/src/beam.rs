@@ -33,8 +33,10 @@ fn rate_law_on_a_thin_bar(spec: &MaterialSpec, across: usize, alone: bool) -> Op
     };
     (v.cowper_symonds_c.is_some() && across == 1 && alone).then(|| {
         "a Cowper-Symonds rate law on a bar one steel-alone particle across: the K2000 half \
-         model's bars of this kind parted at mid-span with it at dx = 16.7 mm (docs/model.md 22, \
-         an experimental option); check the bars with `rcsph-post bars` (mirror_gap_dx)"
+         model's bars of this kind parted at mid-span with it and the artificial stress at dx = \
+         16.7 mm, and stayed whole with the bars' hourglass springs in the artificial stress's \
+         place (model.bar_hourglass = 1, model.artificial_stress = false; docs/model.md 22, \
+         experimental options); check the bars with `rcsph-post bars` (mirror_gap_dx)"
             .to_string()
     })
 }
