@@ -7,7 +7,8 @@
 //! the other not, a force without its reaction. In this scene that left the system's momentum
 //! 2.1 N s (3.1 % of the impactor's momentum change) off its impulses by 8 ms, and the 16.7 mm
 //! K2000 half model 634 N s by 40 ms; per instance it is 0.03 N s (0.05 %), the trapezoid sums'
-//! error (0.05 N s with the springs off).
+//! error (0.05 N s with the springs off). The solver's own balance (`momentum_residual_z_n_s`
+//! of summary.json, kept in half kicks) closes to round-off instead.
 
 use rcsph_e2e::*;
 
@@ -44,6 +45,23 @@ fn the_springs_keep_momentum_in_a_beam_with_links() {
     );
     let b = impulse_balance(&run, &p);
     println!("{b:?}");
+    // The solver's own z balance, kept in half kicks (summary.json): round-off here (5e-13 N s
+    // measured at 4 ms); the grouping by tag left -0.577 N s at 4 ms and a warning.
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(run.join("summary.json")).unwrap()).unwrap();
+    let zres = summary["momentum_residual_z_n_s"]
+        .as_f64()
+        .expect("momentum residual");
+    println!("momentum_residual_z_n_s {zres:.3e}");
+    assert!(
+        zres.abs() < 1e-9 * b.impactor_dp.abs(),
+        "z momentum residual {zres} N s"
+    );
+    assert_eq!(
+        summary["warnings"].as_array().map(Vec::len),
+        Some(0),
+        "{summary}"
+    );
     assert!(
         b.impactor_residual.abs() < 0.01 * b.impactor_dp.abs(),
         "impactor impulse off by {} N s",

@@ -221,6 +221,17 @@ fn quick_workflow_runs_end_to_end_and_balances() {
         sys_residual.abs() < 0.05 * dp_imp.abs(),
         "system impulse off by {sys_residual}"
     );
+    // The solver's own balance, kept in half kicks, closes to round-off.
+    let zres = num("momentum_residual_z_n_s");
+    println!("summary momentum_residual_z_n_s {zres:.3e}");
+    assert!(
+        zres.abs() < 1e-9 * dp_imp.abs(),
+        "z momentum residual {zres} N s"
+    );
+    assert!(
+        !warnings.iter().any(|w| w.contains("momentum")),
+        "{warnings:?}"
+    );
 
     // Cracks at the soffit near mid-span in the last frame.
     let last = std::fs::read_dir(run.join("frames")).unwrap().count() - 1;

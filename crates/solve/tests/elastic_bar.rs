@@ -89,6 +89,8 @@ fn run(dx: f64, length: f64) -> (f64, f64, f64) {
                 Some(idx.iter().map(|&i| s.state.stress[i][0]).sum::<f64>() / idx.len() as f64);
         }
     }
+    // The clamp prescribes the end's velocity: no momentum balance to keep.
+    assert!(s.momentum_residual_z().is_none());
     let (t1, t2) = (
         arrival[0].expect("front at L/4"),
         arrival[1].expect("front at L/2"),

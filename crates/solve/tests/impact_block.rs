@@ -70,6 +70,13 @@ fn exchange(corrected: bool) {
         // The block moves only along z overall: x and y momentum stay zero to round-off.
         assert!(r.momentum[0].abs() < 1e-12 * p0.abs() && r.momentum[1].abs() < 1e-12 * p0.abs());
     }
+    // The solver's own z balance (summary.json's momentum_residual_z_n_s): no supports and no
+    // gravity here, so it is the momentum's conservation again, to round-off.
+    let (res, scale) = s.momentum_residual_z().expect("no clamps: a balance");
+    assert!(
+        res.abs() <= 1e-12 * scale,
+        "z momentum residual {res} of {scale}"
+    );
     let r = s.row();
     eprintln!("corrected {corrected}: steps {}, max energy error {max_err:e}, impactor v {} m/s, block p_z {}, peak force {max_force} N", r.step, r.impactor_vel, r.momentum[2]);
     assert!(

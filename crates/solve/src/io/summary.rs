@@ -36,6 +36,11 @@ pub struct Summary {
     /// `artificial_stress_j` of the history); 0 with the artificial stress off.
     #[serde(default)]
     pub artificial_stress_work_j: f64,
+    /// This invocation's vertical momentum balance: the z momentum of the particles and the
+    /// impactor less its value after the first half kick, the support impulse and the weight's
+    /// impulse since (N s). Round-off when every force has its reaction; absent with clamps.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub momentum_residual_z_n_s: Option<f64>,
     /// What the run found suspicious but did not stop for (also printed on stderr).
     pub warnings: Vec<String>,
 }
@@ -87,6 +92,25 @@ pub fn artificial_stress_warnings(work: f64, input: f64) -> Vec<String> {
     )]
 }
 
+/// The share of the balance's scale (the momenta and impulses' magnitudes) beyond which the z
+/// momentum residual is more than round-off. A force without its reaction is of the order of
+/// the forces: the bars' hourglass springs grouped by tag left 3 % in a small beam with links
+/// and 40 % in the 16.7 mm K2000 (docs/model.md 24); round-off over 1e5 steps is below 1e-12.
+pub const MOMENTUM_RESIDUAL_SHARE: f64 = 1e-9;
+
+/// A warning when the z momentum balance does not close to round-off.
+pub fn momentum_warnings(residual: Option<(f64, f64)>) -> Vec<String> {
+    match residual {
+        Some((r, scale)) if r.abs() > MOMENTUM_RESIDUAL_SHARE * scale => vec![format!(
+            "the vertical momentum of the particles and the impactor changed by {r:.4e} N s more \
+             than the support and gravity impulses (of a balance of {scale:.4e} N s; warned \
+             beyond {MOMENTUM_RESIDUAL_SHARE:e} of it): some force acts without its reaction, \
+             and energy_error may not show it (summary.json's momentum_residual_z_n_s)"
+        )],
+        _ => Vec::new(),
+    }
+}
+
 impl Summary {
     pub fn write(&self, path: &std::path::Path) -> std::io::Result<()> {
         let text = serde_json::to_string_pretty(self).expect("summary serializes");
@@ -97,6 +121,16 @@ impl Summary {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn warns_of_a_momentum_residual_beyond_round_off() {
+        assert!(momentum_warnings(None).is_empty());
+        assert!(momentum_warnings(Some((4.8e-13, 153.5))).is_empty());
+        let w = momentum_warnings(Some((-0.577, 153.5)));
+        assert_eq!(w.len(), 1);
+        assert!(w[0].contains("-5.7700e-1 N s"), "{w:?}");
+        assert_eq!(momentum_warnings(Some((2e-7, 153.5))).len(), 1);
+    }
 
     #[test]
     fn warns_of_artificial_stress_work_beyond_five_percent_of_either_sign() {

@@ -111,6 +111,7 @@ impl Solver {
         let wall = started.elapsed().as_secs_f64();
         let steps = self.clock.step - start_step;
         let n = self.state.len();
+        let zres = self.momentum_residual_z();
         let s = Summary {
             particles: n,
             steps: self.clock.step,
@@ -130,6 +131,7 @@ impl Solver {
             stress_work_j: self.energy.stress_work,
             material_dissipation_j: self.energy.material_dissipation,
             artificial_stress_work_j: self.energy.artificial_stress_work,
+            momentum_residual_z_n_s: zres.map(|(r, _)| r),
             warnings: [
                 summary::second_law_warnings(
                     self.energy.stress_work,
@@ -140,6 +142,7 @@ impl Solver {
                     self.energy.artificial_stress_work,
                     self.energy.input(),
                 ),
+                summary::momentum_warnings(zres),
             ]
             .concat(),
         };

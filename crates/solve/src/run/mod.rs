@@ -200,6 +200,21 @@ struct Workspace {
     stretch: Vec<f64>,
 }
 
+/// The vertical momentum balance of one invocation of the solver, kept in half kicks: the z
+/// momentum of the particles and the rigid impactor just after this invocation's first half
+/// kick, and the support and gravity impulses of every half kick since. Every other force
+/// (pairs, mirror ghosts, contact between the impactor or bodies and the beam) acts in equal and
+/// opposite pairs, so at the end `momentum - start - supports - gravity` is round-off; a force
+/// term without its reaction shows here, where the energy balance may book its work and close
+/// (the bars' hourglass springs did so before 3c20e0e). Not kept where clamps prescribe
+/// velocities, and not checkpointed: a restarted run checks its own steps.
+#[derive(Debug, Clone, Copy, Default)]
+struct ZBalance {
+    start: Option<f64>,
+    supports: f64,
+    gravity: f64,
+}
+
 /// Sums of one force evaluation.
 #[derive(Debug, Clone, Copy, Default)]
 struct Totals {
@@ -227,6 +242,9 @@ pub struct Solver {
     nb: Neighbours,
     ws: Workspace,
     last: Totals,
+    zbal: ZBalance,
+    /// Particles' and impactor's mass, for the gravity impulse of `zbal`.
+    total_mass: f64,
     /// Ordered neighbour pairs summed over the steps of this session.
     pairs: u64,
     /// The code of the neighbour passes.

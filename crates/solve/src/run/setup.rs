@@ -199,6 +199,7 @@ impl Solver {
             names,
             skin: 0.3 * dx,
         };
+        let total_mass = state.mass.iter().sum::<f64>() + impactor.as_ref().map_or(0.0, |i| i.mass);
         Ok(Solver {
             scene,
             instances,
@@ -213,6 +214,8 @@ impl Solver {
             nb: Neighbours::default(),
             ws: Workspace::default(),
             last: Totals::default(),
+            zbal: ZBalance::default(),
+            total_mass,
             pairs: 0,
             code: passes::Code::fastest(),
         })
@@ -244,6 +247,31 @@ impl Solver {
             energy: self.energy.clone(),
             peaks: self.peaks.clone(),
         }
+    }
+
+    /// z momentum of the particles and the rigid impactor.
+    pub(super) fn momentum_z(&self) -> f64 {
+        let st = &self.state;
+        let imp = self.impactor.as_ref().map_or(0.0, |i| i.mass * i.w);
+        st.mass
+            .iter()
+            .zip(&st.vel)
+            .map(|(m, v)| m * v[2])
+            .sum::<f64>()
+            + imp
+    }
+
+    /// What `momentum - start - supports - gravity` of this invocation's z balance is (N s),
+    /// with the scale it is compared with: `None` before the first step or with clamps.
+    pub fn momentum_residual_z(&self) -> Option<(f64, f64)> {
+        let b = &self.zbal;
+        let start = b.start?;
+        if !self.scene.clamps.is_empty() {
+            return None;
+        }
+        let now = self.momentum_z();
+        let scale = start.abs() + now.abs() + b.supports.abs() + b.gravity.abs();
+        Some((now - start - b.supports - b.gravity, scale))
     }
 
     pub(super) fn kinetic(&self) -> f64 {

@@ -34,6 +34,16 @@ impl Solver {
             imp.z += dt * imp.w;
         }
         self.energy.gravity_work += dt * gw;
+        // The z balance counts whole half kicks from here (this invocation's first is before it).
+        let gravity_half = half * self.total_mass * g[2];
+        match self.zbal.start {
+            None => self.zbal.start = Some(self.momentum_z()),
+            Some(_) => {
+                self.zbal.supports += half * self.last.support_force;
+                self.zbal.gravity += gravity_half;
+            }
+        }
+        let st = &mut self.state;
         integrator::drift(&mut st.pos, &st.vel, &st.xsph, dt);
 
         self.compute_forces(dt);
@@ -49,6 +59,8 @@ impl Solver {
         if let Some(imp) = self.impactor.as_mut() {
             imp.w += half * imp.a;
         }
+        self.zbal.supports += half * self.last.support_force;
+        self.zbal.gravity += gravity_half;
         self.energy.kinetic = self.kinetic();
         self.energy.contact = self.last.contact_energy;
         self.clock.time += dt;
