@@ -45,8 +45,8 @@ fn the_springs_keep_momentum_in_a_beam_with_links() {
     );
     let b = impulse_balance(&run, &p);
     println!("{b:?}");
-    // The solver's own z balance, kept in half kicks (summary.json): round-off here (5e-13 N s
-    // measured at 4 ms); the grouping by tag left -0.577 N s at 4 ms and a warning.
+    // The solver's own z balance, kept in half kicks (summary.json): round-off here (1.5e-13 N s
+    // measured at 8 ms); the grouping by tag left -0.577 N s at 4 ms and a warning.
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(run.join("summary.json")).unwrap()).unwrap();
     let zres = summary["momentum_residual_z_n_s"]

@@ -270,7 +270,13 @@ impl Solver {
             return None;
         }
         let now = self.momentum_z();
-        let scale = start.abs() + now.abs() + b.supports.abs() + b.gravity.abs();
+        // The momenta and impulses of the balance, and the particles' momentum in any
+        // direction (a body moving sideways has round-off in z too, of its momentum's size).
+        let st = &self.state;
+        let moving: f64 = (st.mass.iter().zip(&st.vel))
+            .map(|(m, v)| m * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt())
+            .sum();
+        let scale = start.abs() + now.abs() + b.supports.abs() + b.gravity.abs() + moving;
         Some((now - start - b.supports - b.gravity, scale))
     }
 
