@@ -166,6 +166,9 @@ fn run(dx: f64, setup: Setup, end: f64, trace: bool) -> Outcome {
         worst = worst.max(p / scale);
         assert!(r.energy_error.is_finite());
     }
+    // The rings' slab is bounded by symmetry planes across z, whose ghosts push in z without
+    // a reaction: the solver keeps no z balance here (summary.json leaves it out).
+    assert!(s.momentum_residual_z().is_none());
     let (mut m, mut mx) = (0.0, [0.0; 2]);
     for i in (0..n).filter(|&i| left[i]) {
         m += s.state.mass[i];

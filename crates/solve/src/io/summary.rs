@@ -38,7 +38,8 @@ pub struct Summary {
     pub artificial_stress_work_j: f64,
     /// This invocation's vertical momentum balance: the z momentum of the particles and the
     /// impactor less its value after the first half kick, the support impulse and the weight's
-    /// impulse since (N s). Round-off when every force has its reaction; absent with clamps.
+    /// impulse since (N s). Round-off when every force has its reaction; absent with clamps and
+    /// with a symmetry plane or plane strain across z.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub momentum_residual_z_n_s: Option<f64>,
     /// What the run found suspicious but did not stop for (also printed on stderr).

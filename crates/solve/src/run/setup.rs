@@ -262,11 +262,23 @@ impl Solver {
     }
 
     /// What `momentum - start - supports - gravity` of this invocation's z balance is (N s),
-    /// with the scale it is compared with: `None` before the first step or with clamps.
+    /// with the scale it is compared with: `None` before the first step, with clamps, with a
+    /// symmetry plane across z (its ghosts push in z with no reaction) and in plane strain
+    /// across z (the z forces are zeroed there, the supports' among them).
     pub fn momentum_residual_z(&self) -> Option<(f64, f64)> {
         let b = &self.zbal;
         let start = b.start?;
-        if !self.scene.clamps.is_empty() {
+        let z_plane = self
+            .scene
+            .symmetry_planes
+            .iter()
+            .any(|p| p.axis.index() == 2);
+        let across_z = self
+            .scene
+            .model
+            .plane_strain
+            .is_some_and(|a| a.index() == 2);
+        if !self.scene.clamps.is_empty() || z_plane || across_z {
             return None;
         }
         let now = self.momentum_z();
