@@ -5,9 +5,9 @@
 //! with two axes. Until 2026-12-24 the springs grouped bar particles by tag, so a pair across a
 //! corner of a link was along one particle's axis and not the other's: one side felt a spring,
 //! the other not, a force without its reaction. In this scene that left the system's momentum
-//! 2.1 N s (3.1 % of the impactor's momentum change) off its impulses by 8 ms, and the 16.7 mm
-//! K2000 half model 634 N s by 40 ms; per instance it is 0.03 N s (0.05 %), the trapezoid sums'
-//! error (0.05 N s with the springs off). The solver's own balance (`momentum_residual_z_n_s`
+//! 2.10 N s (3.05 % of the impactor's momentum change) off its impulses by 8 ms, and the 16.7 mm
+//! K2000 half model 634 N s by 40 ms; per instance it is 0.065 N s (0.10 %), the trapezoid sums'
+//! error (0.082 N s, 0.13 %, with the springs off). The solver's own balance (`momentum_residual_z_n_s`
 //! of summary.json, kept in half kicks) closes to round-off instead.
 
 use rcsph_e2e::*;
@@ -43,7 +43,8 @@ fn the_springs_keep_momentum_in_a_beam_with_links() {
             "--quiet",
         ],
     );
-    let b = impulse_balance(&run, &p);
+    let set = rcsph_exchange::codec::read_file(rcsph_exchange::FileKind::ParticleSet, &p).unwrap();
+    let b = impulse_balance(&run, &set);
     println!("{b:?}");
     // The solver's own z balance, kept in half kicks (summary.json): round-off here (1.5e-13 N s
     // measured at 8 ms); the grouping by tag left -0.577 N s at 4 ms and a warning.

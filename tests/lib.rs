@@ -93,8 +93,8 @@ pub struct ImpulseBalance {
 /// The impactor's momentum change is the contact impulse plus its weight's; the whole
 /// system's is the support impulse plus the total weight's. The forces are sampled every
 /// `output.history_every` and integrated by the trapezoid rule, which misses the sharpest
-/// contact spikes, so the residuals are small, not zero.
-pub fn impulse_balance(run: &Path, particles: &Path) -> ImpulseBalance {
+/// contact spikes, so the residuals are small, not zero. `set` is the run's particle set.
+pub fn impulse_balance(run: &Path, set: &rcsph_exchange::ParticleSet) -> ImpulseBalance {
     let t = column(run, "time_s");
     let p_imp = column(run, "impactor_momentum_z");
     let v_imp = column(run, "impactor_vel_mps");
@@ -104,8 +104,6 @@ pub fn impulse_balance(run: &Path, particles: &Path) -> ImpulseBalance {
             .map(|k| 0.5 * (f[k] + f[k - 1]) * (t[k] - t[k - 1]))
             .sum()
     };
-    let set: rcsph_exchange::ParticleSet =
-        rcsph_exchange::codec::read_file(rcsph_exchange::FileKind::ParticleSet, particles).unwrap();
     let m_imp = p_imp[0] / v_imp[0]; // the impactor's share in this symmetry model
     let n = t.len() - 1;
     let g = 9.81;

@@ -204,12 +204,12 @@ fn quick_workflow_runs_end_to_end_and_balances() {
 
     // Impulse balance in z (`impulse_balance`: trapezoid sums of the sampled forces, hence
     // the tolerances).
-    let b = impulse_balance(&run, &out.join("quick/particles.bin"));
     let set: rcsph_exchange::ParticleSet = rcsph_exchange::codec::read_file(
         rcsph_exchange::FileKind::ParticleSet,
         &out.join("quick/particles.bin"),
     )
     .unwrap();
+    let b = impulse_balance(&run, &set);
     let (dp_imp, imp_residual, sys_residual) =
         (b.impactor_dp, b.impactor_residual, b.system_residual);
     println!("impactor dp {dp_imp:.2} N s (residual {imp_residual:.3e}); system residual {sys_residual:.3e} N s");

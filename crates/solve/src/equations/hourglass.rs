@@ -20,9 +20,10 @@
 //! `M_ab = (rho_a c_a^2 + rho_b c_b^2) / 2` the pair's P-wave modulus: zero for a bar stretched
 //! uniformly, antisymmetric and central, so momentum and angular momentum are kept. It is a
 //! spring, not a damper: a pairing that has drifted in slowly is pushed back too. Its work is
-//! booked with the artificial stress's (stored energy). In the 10 mm K2000 beam they remove the
-//! zigzag and halve the stress-free lengthening, and the residual deflection stays where it was
-//! (docs/model.md 24): the zigzag was not its cause.
+//! booked with the artificial stress's (stored energy). The pairs are a bar's own: one group per
+//! material instance (`passes::Hourglass::group`), so both particles of a pair share the axis
+//! the pair is tested against. In the K2000 beam at 16.7 mm, in place of the artificial stress,
+//! they lower the residual deflection from 1.49 to 1.31 times Kishi's D1 (docs/model.md 24).
 
 use super::dot;
 

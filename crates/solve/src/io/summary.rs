@@ -95,8 +95,9 @@ pub fn artificial_stress_warnings(work: f64, input: f64) -> Vec<String> {
 
 /// The share of the balance's scale (the momenta and impulses' magnitudes) beyond which the z
 /// momentum residual is more than round-off. A force without its reaction is of the order of
-/// the forces: the bars' hourglass springs grouped by tag left 3 % in a small beam with links
-/// and 40 % in the 16.7 mm K2000 (docs/model.md 24); round-off over 1e5 steps is below 1e-12.
+/// the forces: the bars' hourglass springs grouped by tag left 0.58 N s by 4 ms in a small beam
+/// with links (its impactor's momentum changed by 33 N s) and 634 N s by 40 ms in the 16.7 mm
+/// K2000 (docs/model.md 24); round-off over 1e5 steps is below 1e-12 of the scale.
 pub const MOMENTUM_RESIDUAL_SHARE: f64 = 1e-9;
 
 /// A warning when the z momentum balance does not close to round-off.

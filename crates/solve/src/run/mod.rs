@@ -155,6 +155,8 @@ struct Derived {
     hg_axis: Vec<[f64; 3]>,
     /// Verlet skin of the neighbour lists.
     skin: f64,
+    /// Particles' and impactor's mass, for the gravity impulse of `Solver::zbal`.
+    total_mass: f64,
     names: Vec<String>,
 }
 
@@ -206,8 +208,9 @@ struct Workspace {
 /// (pairs, mirror ghosts, contact between the impactor or bodies and the beam) acts in equal and
 /// opposite pairs, so at the end `momentum - start - supports - gravity` is round-off; a force
 /// term without its reaction shows here, where the energy balance may book its work and close
-/// (the bars' hourglass springs did so before 3c20e0e). Not kept where clamps prescribe
-/// velocities, and not checkpointed: a restarted run checks its own steps.
+/// (the bars' hourglass springs did so before 3c20e0e). Not checked where clamps prescribe
+/// velocities or z is not free (`Solver::momentum_residual_z`), and not checkpointed: a
+/// restarted run checks its own steps.
 #[derive(Debug, Clone, Copy, Default)]
 struct ZBalance {
     start: Option<f64>,
@@ -243,8 +246,6 @@ pub struct Solver {
     ws: Workspace,
     last: Totals,
     zbal: ZBalance,
-    /// Particles' and impactor's mass, for the gravity impulse of `zbal`.
-    total_mass: f64,
     /// Ordered neighbour pairs summed over the steps of this session.
     pairs: u64,
     /// The code of the neighbour passes.

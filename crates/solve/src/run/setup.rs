@@ -198,8 +198,8 @@ impl Solver {
             hg_axis,
             names,
             skin: 0.3 * dx,
+            total_mass: state.mass.iter().sum::<f64>() + impactor.as_ref().map_or(0.0, |i| i.mass),
         };
-        let total_mass = state.mass.iter().sum::<f64>() + impactor.as_ref().map_or(0.0, |i| i.mass);
         Ok(Solver {
             scene,
             instances,
@@ -215,7 +215,6 @@ impl Solver {
             ws: Workspace::default(),
             last: Totals::default(),
             zbal: ZBalance::default(),
-            total_mass,
             pairs: 0,
             code: passes::Code::fastest(),
         })

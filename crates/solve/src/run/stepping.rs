@@ -35,7 +35,7 @@ impl Solver {
         }
         self.energy.gravity_work += dt * gw;
         // The z balance counts whole half kicks from here (this invocation's first is before it).
-        let gravity_half = half * self.total_mass * g[2];
+        let gravity_half = half * self.d.total_mass * g[2];
         match self.zbal.start {
             None => self.zbal.start = Some(self.momentum_z()),
             Some(_) => {
