@@ -4,6 +4,7 @@
 
 mod common;
 use common::*;
+use rcsph_exchange::Tag;
 use rcsph_solve::run::Solver;
 use rcsph_solve::state::flag;
 
@@ -223,4 +224,61 @@ fn the_rate_reading_erodes_the_same_stretch_at_any_step() {
     );
     assert!(slow.is_empty(), "{} eroded at cfl 0.1", slow.len());
     assert_eq!(inner, 27, "{fast:?}");
+}
+
+/// An eroded bar particle leaves its bar's hourglass springs (`model.bar_hourglass`,
+/// docs/model.md 24) as it leaves its stress. A free bar of 12 particles along x, stretched
+/// (`v_x = k x`) with a zigzag on top (`+-u` alternately), erodes whole in its first step under
+/// a tiny total-strain limit; from its third step on nothing acts on it (no stress, viscosity,
+/// gravity or contact), so its velocities stay what they are, bit for bit. Springs left on
+/// eroded particles would go on pulling the zigzag back (they did until this test).
+#[test]
+fn eroded_bar_particles_leave_their_springs() {
+    let sc = scene(
+        r#"
+[model]
+average_velocity = false
+artificial_stress = false
+bar_hourglass = 1.0
+erosion = true
+erosion_strain = "total"
+erosion_limit = 1e-12
+[numerics]
+dx = 0.01
+gravity = [0.0, 0.0, 0.0]
+viscosity_alpha = 0.0
+viscosity_beta = 0.0
+[materials.steel]
+model = "elastic"
+density = 7850.0
+youngs_modulus = 202e9
+poisson_ratio = 0.3
+"#,
+    );
+    let (k, u) = (10.0, 0.5);
+    let bar: Vec<[f64; 3]> = (0..12)
+        .map(|i| [0.01 * i as f64 - 0.055, 0.0, 0.0])
+        .collect();
+    let zigzag = move |p: &[f64; 3]| {
+        let i = ((p[0] + 0.055) / 0.01).round() as i64;
+        [k * p[0] + if i % 2 == 0 { u } else { -u }, 0.0, 0.0]
+    };
+    let mut set = particle_set(
+        sc.clone(),
+        vec![Part::new(bar, "steel").tag(Tag::MainBar).velocity(zigzag)],
+    );
+    set.materials[0].bar_axis = Some([1.0, 0.0, 0.0]);
+    let mut s = Solver::new(&set, sc).unwrap();
+    for _ in 0..3 {
+        s.step();
+    }
+    assert!(
+        s.state.flags.iter().all(|f| f & flag::ERODED != 0),
+        "the whole bar erodes in its first step"
+    );
+    let vel = s.state.vel.clone();
+    for _ in 0..200 {
+        s.step();
+    }
+    assert_eq!(s.state.vel, vel, "a force acted on the eroded bar");
 }

@@ -68,10 +68,24 @@ impl Solver {
             pos0,
             stretch,
         };
-        if hourglass && rebuild {
-            // The ghosts of a bar are that bar's, at their sources' mirrored initial positions.
-            fill(&mut ws.hg_group, &self.d.hg_group);
+        if hourglass {
+            // An eroded bar particle leaves its bar's springs as it left its stress (from the
+            // step after the one it eroded in, as its smoothing length); both particles of a
+            // pair see the same groups, so the springs stay antisymmetric. The ghosts of a bar
+            // are that bar's.
+            ws.hg_group.clear();
+            ws.hg_group
+                .extend(self.d.hg_group.iter().zip(&st.flags).map(|(&g, &f)| {
+                    if f & flag::ERODED != 0 {
+                        0
+                    } else {
+                        g
+                    }
+                }));
             self.mirrors.extend_scalar(&mut ws.hg_group);
+        }
+        if hourglass && rebuild {
+            // The ghosts at their sources' mirrored initial positions.
             fill(&mut ws.pos0, &st.pos0);
             self.mirrors.extend_points(&mut ws.pos0);
         }
