@@ -149,8 +149,16 @@ fn bar_hourglass_round_trips_and_is_bounded() {
 /// positive, and goes through `--set` and the embedded scene's round trip.
 #[test]
 fn cowper_symonds_takes_both_parameters_or_neither() {
+    // From the scene without the law (`KEY=` removes a key), whatever the file says.
     let with = |extra: &[&str]| {
-        let sets: Vec<String> = extra.iter().map(|s| s.to_string()).collect();
+        let sets: Vec<String> = [
+            "materials.steel.cowper_symonds_c=",
+            "materials.steel.cowper_symonds_p=",
+        ]
+        .iter()
+        .chain(extra)
+        .map(|s| s.to_string())
+        .collect();
         Scene::from_file(&k2000(), &sets)
     };
     let s = with(&[
@@ -193,4 +201,47 @@ fn cowper_symonds_takes_both_parameters_or_neither() {
         assert_eq!(e.key, key, "{e}");
         assert!(e.to_string().contains(says), "{e}");
     }
+}
+
+/// `--set KEY=` (nothing after the `=`) removes KEY, so its default applies: the way to turn
+/// off an option the scene file sets; removing one of the rate law's pair leaves the other
+/// alone, which the check refuses; an array entry cannot be removed; `KEY=""` is the empty
+/// string, not a removal.
+#[test]
+fn an_empty_override_removes_the_key() {
+    let with = |extra: &[&str]| {
+        let sets: Vec<String> = extra.iter().map(|s| s.to_string()).collect();
+        Scene::from_file(&k2000(), &sets)
+    };
+    let law = [
+        "materials.steel.cowper_symonds_c=40.4",
+        "materials.steel.cowper_symonds_p=5",
+    ];
+    let rate = |s: &Scene| match &s.materials["steel"] {
+        rcsph_exchange::scene::MaterialSpec::VonMises(v) => {
+            (v.cowper_symonds_c, v.cowper_symonds_p)
+        }
+        other => panic!("steel is {other:?}"),
+    };
+    let on = with(&law).unwrap();
+    assert_eq!(rate(&on), (Some(40.4), Some(5.0)));
+    let off = with(&[
+        law[0],
+        law[1],
+        "materials.steel.cowper_symonds_c=",
+        "materials.steel.cowper_symonds_p=",
+    ])
+    .unwrap();
+    assert_eq!(rate(&off), (None, None));
+    assert!(!off.to_toml_string().contains("cowper_symonds"));
+    // A key the file does not have is left so.
+    assert_eq!(with(&["model.no_such_key="]).unwrap(), with(&[]).unwrap());
+    let e = with(&[law[0], law[1], "materials.steel.cowper_symonds_p="]).unwrap_err();
+    assert_eq!(e.key, "materials.steel.cowper_symonds_c", "{e}");
+    assert!(e.to_string().contains("both or neither"), "{e}");
+    let e = with(&["beam.bars.0="]).unwrap_err();
+    assert_eq!(e.key, "beam.bars.0", "{e}");
+    assert!(e.to_string().contains("cannot be removed"), "{e}");
+    let e = with(&["title=\"\""]).map(|s| s.title);
+    assert_eq!(e.ok().as_deref(), Some(""));
 }

@@ -52,9 +52,16 @@ impl SceneError {
     }
 }
 
+/// One `--set` override: a dotted key path and its new value, or `None` to remove the key
+/// (`KEY=` with nothing after the `=`), so that its default applies again: the way to turn off
+/// an option a scene file sets, such as the steel's `cowper_symonds_c` / `_p`.
+pub type Override = (String, Option<toml::Value>);
+
 /// Splits `key=value` into a key path and a TOML value. A value that is not valid TOML
-/// (`half`, `steel`) is taken as a string, so `--set model.symmetry=half` works unquoted.
-pub fn parse_override(text: &str) -> Result<(String, toml::Value), SceneError> {
+/// (`half`, `steel`) is taken as a string, so `--set model.symmetry=half` works unquoted; an
+/// empty value removes the key (`--set materials.steel.cowper_symonds_c=`; `KEY=""` is the
+/// empty string).
+pub fn parse_override(text: &str) -> Result<Override, SceneError> {
     let Some((key, raw)) = text.split_once('=') else {
         return Err(SceneError::new(
             "--set",
@@ -73,19 +80,20 @@ pub fn parse_override(text: &str) -> Result<(String, toml::Value), SceneError> {
         ));
     }
     let raw = raw.trim();
+    if raw.is_empty() {
+        return Ok((key.to_string(), None));
+    }
     let value = match toml::from_str::<toml::Table>(&format!("v = {raw}")) {
         Ok(mut t) => t.remove("v").expect("parsed table has v"),
         Err(_) => toml::Value::String(raw.to_string()),
     };
-    Ok((key.to_string(), value))
+    Ok((key.to_string(), Some(value)))
 }
 
-/// Sets each dotted key in `root` (a table), creating intermediate tables. A numeric
-/// component indexes an array (`bodies.0.velocity`).
-pub fn apply_overrides(
-    root: &mut toml::Value,
-    overrides: &[(String, toml::Value)],
-) -> Result<(), SceneError> {
+/// Sets each dotted key in `root` (a table), creating intermediate tables, or removes it (an
+/// override without a value; a key that is not there is left so). A numeric component indexes
+/// an array (`bodies.0.velocity`).
+pub fn apply_overrides(root: &mut toml::Value, overrides: &[Override]) -> Result<(), SceneError> {
     for (key, value) in overrides {
         let parts: Vec<&str> = key.split('.').collect();
         let mut cur: &mut toml::Value = root;
@@ -95,7 +103,10 @@ pub fn apply_overrides(
             cur = match cur {
                 toml::Value::Table(t) => {
                     if last {
-                        t.insert(part.to_string(), value.clone());
+                        match value {
+                            Some(v) => t.insert(part.to_string(), v.clone()),
+                            None => t.remove(*part),
+                        };
                         break;
                     }
                     t.entry(part.to_string())
@@ -120,7 +131,15 @@ pub fn apply_overrides(
                         )
                     })?;
                     if last {
-                        *slot = value.clone();
+                        let Some(v) = value else {
+                            return Err(SceneError::new(
+                                "--set",
+                                &here,
+                                "(no value)",
+                                "an array entry cannot be removed; give a value",
+                            ));
+                        };
+                        *slot = v.clone();
                         break;
                     }
                     slot
@@ -167,7 +186,7 @@ impl Scene {
     pub fn from_table(
         table: toml::Table,
         label: &str,
-        overrides: &[(String, toml::Value)],
+        overrides: &[Override],
     ) -> Result<Scene, SceneError> {
         let mut value = toml::Value::Table(table);
         apply_overrides(&mut value, overrides)?;

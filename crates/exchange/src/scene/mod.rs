@@ -7,7 +7,7 @@
 pub mod load;
 pub mod validate;
 
-pub use load::{apply_overrides, parse_override, SceneError};
+pub use load::{apply_overrides, parse_override, Override, SceneError};
 
 /// Serde adapter that stores a scene type as its TOML text. The binary codec (bincode) is not
 /// self-describing, so it cannot decode the scene's optional keys (`skip_serializing_if`) or its

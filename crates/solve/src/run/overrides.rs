@@ -35,7 +35,7 @@ pub fn apply_overrides(
         parsed.push((key, value));
     }
     if let Some(t) = end_time {
-        parsed.push(("numerics.end_time".to_string(), toml::Value::Float(t)));
+        parsed.push(("numerics.end_time".to_string(), Some(toml::Value::Float(t))));
     }
     if parsed.is_empty() {
         return Ok(scene.clone());
