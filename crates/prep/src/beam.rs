@@ -26,14 +26,20 @@ pub struct Built {
 const NO_LINK: u32 = u32::MAX;
 
 /// The note for a main bar one steel-alone particle across whose steel has a Cowper-Symonds
-/// law: the one case in which that option is known to fail (docs/model.md 22).
-fn rate_law_on_a_thin_bar(spec: &MaterialSpec, across: usize, alone: bool) -> Option<String> {
+/// law, without the bars' hourglass springs: the one case in which that option is known to fail
+/// (docs/model.md 22).
+fn rate_law_on_a_thin_bar(
+    spec: &MaterialSpec,
+    across: usize,
+    alone: bool,
+    springs: bool,
+) -> Option<String> {
     let MaterialSpec::VonMises(v) = spec else {
         return None;
     };
-    (v.cowper_symonds_c.is_some() && across == 1 && alone).then(|| {
-        "a Cowper-Symonds rate law on a bar one steel-alone particle across: the K2000 half \
-         model's bars of this kind parted at mid-span with it and the artificial stress at dx = \
+    (v.cowper_symonds_c.is_some() && across == 1 && alone && !springs).then(|| {
+        "a Cowper-Symonds rate law on a bar one steel-alone particle across, without the bars' \
+         hourglass springs: the K2000 half model's bars of this kind parted at mid-span with it and the artificial stress at dx = \
          16.7 mm, and stayed whole with the bars' hourglass springs in the artificial stress's \
          place (model.bar_hourglass = 1, model.artificial_stress = false; docs/model.md 22, \
          experimental options); check the bars with `rcsph-post bars` (mirror_gap_dx)"
@@ -92,7 +98,12 @@ pub fn build(b: &Beam, scene: &Scene, draft: &mut Draft, label: &str) -> Result<
         let spec = &scene.materials[&bar.material];
         let f = rebar::scale(bar.diameter, sec.len(), dx);
         let matrix = rebar::matrix(f, scene.model.steel_cell_fraction, &b.material);
-        if let Some(n) = rate_law_on_a_thin_bar(spec, sec.len(), matrix.is_none()) {
+        if let Some(n) = rate_law_on_a_thin_bar(
+            spec,
+            sec.len(),
+            matrix.is_none(),
+            scene.model.bar_hourglass > 0.0,
+        ) {
             notes.push(format!("beam.bars[{i}] ({}): {n}", bar.material));
         }
         let inst = draft.own_instance(&bar.material, spec, f, matrix, Some(rebar::axis(0)));

@@ -451,18 +451,28 @@ fn mostly_steel_cells_are_steel_alone_from_the_steel_cell_fraction() {
 
 /// A Cowper-Symonds law on bars one steel-alone particle across is the case in which that
 /// option parted the K2000 beam's bars at mid-span (docs/model.md 22): prep says so for each
-/// such bar, at 16.7, 12.5 and 10 mm; at 25 mm (composite cells) and without the law it says nothing.
+/// such bar, at 16.7, 12.5 and 10 mm, with the artificial stress and without the bars'
+/// hourglass springs; at 25 mm (composite cells), without the law, and with the springs in the
+/// artificial stress's place (which kept those bars whole) it says nothing.
 #[test]
 fn a_rate_law_on_one_particle_bars_is_noted() {
+    // The law with the artificial stress and no springs, the case that parted the bars; the
+    // same with the springs; no law (`KEY=` removes the scene's keys, if it has them).
     let cs = [
         "materials.steel.cowper_symonds_c=40.4",
         "materials.steel.cowper_symonds_p=5",
     ];
-    let noted = |dx: &str, law: bool| {
-        let mut set = vec![format!("numerics.dx={dx}")];
-        if law {
-            set.extend(cs.iter().map(|s| s.to_string()));
-        }
+    let no_cs = [
+        "materials.steel.cowper_symonds_c=",
+        "materials.steel.cowper_symonds_p=",
+    ];
+    let noted = |dx: &str, law: bool, springs: bool| {
+        let mut set = vec![
+            format!("numerics.dx={dx}"),
+            format!("model.artificial_stress={}", !springs),
+            format!("model.bar_hourglass={}", if springs { 1.0 } else { 0.0 }),
+        ];
+        set.extend(if law { cs } else { no_cs }.iter().map(|s| s.to_string()));
         let refs: Vec<&str> = set.iter().map(|s| s.as_str()).collect();
         let p = prep("k2000-4.4.toml", &refs);
         p.notes
@@ -470,9 +480,10 @@ fn a_rate_law_on_one_particle_bars_is_noted() {
             .filter(|n| n.contains("Cowper-Symonds") && n.starts_with("beam.bars["))
             .count()
     };
-    assert_eq!(noted("0.0166666666666667", true), 4);
-    assert_eq!(noted("0.0125", true), 4);
-    assert_eq!(noted("0.01", true), 4);
-    assert_eq!(noted("0.025", true), 0);
-    assert_eq!(noted("0.0166666666666667", false), 0);
+    assert_eq!(noted("0.0166666666666667", true, false), 4);
+    assert_eq!(noted("0.0125", true, false), 4);
+    assert_eq!(noted("0.01", true, false), 4);
+    assert_eq!(noted("0.025", true, false), 0);
+    assert_eq!(noted("0.0166666666666667", false, false), 0);
+    assert_eq!(noted("0.01", true, true), 0);
 }
