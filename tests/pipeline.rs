@@ -108,9 +108,10 @@ fn quick_workflow_runs_end_to_end_and_balances() {
     };
     let (work, diss) = (num("stress_work_j"), num("material_dissipation_j"));
     assert!(diss > 0.0 && work > 0.0, "{summary}");
-    // The artificial stress's work (docs/model.md 9.13): the summary's is the history's last,
-    // and the run warns of it exactly when it is beyond 5 % of the input (the 25 mm beam:
-    // 5.9 %). W - D - internal_j = A is the ledger's definition of internal_j, not physics: it
+    // The artificial stress's work (docs/model.md 9.13), with which the bars' springs' is booked
+    // (24): the summary's is the history's last, and the run warns of it exactly when it is
+    // beyond 5 % of the input (the 25 mm beam: 5.9 % with the artificial stress, the scenes'
+    // until 2026-12-24 evening; -1.5 J of 2.9 kJ with the springs). W - D - internal_j = A is the ledger's definition of internal_j, not physics: it
     // pins the two files to each other and keeps variants_table.sh's formula for older runs
     // (which have no A column) right.
     let last = |k: &str| *column(&run, k).last().unwrap();
@@ -163,8 +164,9 @@ fn quick_workflow_runs_end_to_end_and_balances() {
         "no recovery after the peak: peak {peak}, end {last}, P_us/k {recovery}"
     );
     // Issue 6's criterion (D3): the peak lies between the elastic and the rigid-plastic
-    // estimates (13.7 and 63.1 mm for the assumed section). The defaults (axial bars, the volume
-    // form of the stress term) peak at 54.7 mm; the axial bars with METHOD.md's density form at
+    // estimates (13.7 and 63.1 mm for the assumed section). The defaults peak at 38.3 mm (the
+    // springs and the rate-dependent steel, since 2026-12-24 evening; 54.7 mm with the artificial
+    // stress and a rate-independent steel, the axial bars and the volume form); the axial bars with METHOD.md's density form at
     // 66.9 mm and the orthotropic reading at 68.1 mm, both above it (docs/model.md 9.14, 20).
     assert!(
         peak < est.rigid_plastic,
@@ -383,58 +385,52 @@ fn k2000_run(dir: &Path, sets: &[&str]) -> std::path::PathBuf {
     run
 }
 
-/// Issue 4: the average velocity (psi = 0.3) keeps the rebar together in a coarse beam: the
-/// largest gap between neighbouring bar particles stays under 1.5 dx with the artificial
-/// stress off, which would otherwise hide it. (Without the average velocity too the gap was
-/// 1.175 dx at 20 ms against 1.170 dx, 2026-12-19: at 25 mm the comparison does not separate
-/// them, so that run is no longer made.) That run is made with the crack reading, under which
-/// the 1.5 dx bound was set: with the fixed crack, the default since docs/model.md 9.18, and no
-/// artificial stress the bars pair up further (pairing 0.910 dx, largest gap 1.575 dx at 20 ms,
-/// 2026-12-20: drop the `tension_damage` setting below to see it), a gap that is the pairing,
-/// not the average velocity; the scene itself (fixed crack, artificial stress) is held to the
-/// same 1.5 dx (1.059 dx at 20 ms, 2026-12-20, where the crack-reading run without the
-/// artificial stress had 1.170 dx).
-/// And the artificial stress of the workflow scene (docs/model.md 9.13) keeps the bottom bars'
-/// particles from pairing up in tension: without it their spacings alternate (0.85 / 1.20 dx
-/// at 25 mm, 0.6 / 1.5 dx at 16.7 mm; docs/validation.md).
+/// Issue 4: the average velocity (psi = 0.3) keeps the rebar together in a coarse beam, and the
+/// scene's hourglass springs on the bars' own pairs (docs/model.md 24), or the artificial stress
+/// in their place (9.13, the scenes' choice until 2026-12-24 evening), keep the bottom bars'
+/// particles from pairing up in tension. At 25 mm, 20 ms (the frame of `rcsph-post bars`), with
+/// the scene's fixed crack and rate-dependent steel; measured 2026-12-24: the scene (the quick
+/// run) largest gap 1.025 dx, pairing 0.0025 dx; the artificial stress in the springs' place
+/// 1.064 / 0.085 dx; neither 1.356 / 0.620 dx (a quarter model each: the half model's bars by
+/// symmetry at half the cost; the scene as a quarter model 1.025 / 0.0027). The largest gap
+/// stays under 1.5 dx in all three: with neither, that is the average velocity's doing (the
+/// 1.5 dx bound of issue 4). Without the rate law and with the crack reading, neither had
+/// pairing 0.409 dx (2026-12-22).
 #[test]
-fn average_velocity_and_artificial_stress_keep_the_bars_whole() {
+fn average_velocity_and_the_bars_springs_keep_the_bars_whole() {
     let reading = |flags: &[&str]| {
         let dir = tempfile::tempdir().unwrap();
-        let mut sets = vec!["numerics.dx=0.025", "numerics.end_time=0.02"];
+        let mut sets = vec![
+            "numerics.dx=0.025",
+            "numerics.end_time=0.02",
+            "model.symmetry=quarter",
+        ];
         sets.extend_from_slice(flags);
         bar_reading(&k2000_run(dir.path(), &sets), 0.02)
     };
     // The scene as it is: the quick run (the same model at 25 mm) at 20 ms.
     let scene = bar_reading(&quick_out().join("quick/run"), 0.02);
-    // As a quarter model: the half model's bars by symmetry at half the cost (largest spacing
-    // 1.170 dx, pairing 0.409 dx in both, 2026-12-22).
-    let no_artificial = reading(&[
-        "model.artificial_stress=false",
-        "model.tension_damage=crack",
-        "model.symmetry=quarter",
-    ]);
-    let (gap, scene_gap) = (no_artificial.0, scene.0);
-    let pairing = [scene.1, no_artificial.1];
+    let artificial = reading(&["model.artificial_stress=true", "model.bar_hourglass=0"]);
+    let neither = reading(&["model.artificial_stress=false", "model.bar_hourglass=0"]);
     println!(
-        "artificial stress off, largest main-bar gap at 20 ms: {gap:.3} dx with psi = 0.3 \
-         ({scene_gap:.3} dx in the scene); pairing {:.3} dx with the artificial stress, {:.3} dx \
-         without",
-        pairing[0], pairing[1]
+        "largest main-bar gap / pairing at 20 ms: scene {:.3} / {:.4} dx, artificial stress \
+         {:.3} / {:.4} dx, neither {:.3} / {:.4} dx",
+        scene.0, scene.1, artificial.0, artificial.1, neither.0, neither.1
     );
+    for (name, r) in [
+        ("scene", scene),
+        ("artificial stress", artificial),
+        ("neither", neither),
+    ] {
+        assert!(r.0 < 1.5, "bar particles separate ({name}): {:.3} dx", r.0);
+    }
     assert!(
-        gap < 1.5,
-        "bar particles separate with the average velocity: {gap:.3} dx"
-    );
-    assert!(
-        scene_gap < 1.5,
-        "bar particles separate in the scene: {scene_gap:.3} dx"
-    );
-    assert!(
-        pairing[0] < 0.15 && pairing[1] > 0.25,
-        "pairing {:.3} dx with the artificial stress, {:.3} dx without",
-        pairing[0],
-        pairing[1]
+        scene.1 < 0.15 && artificial.1 < 0.15 && neither.1 > 0.25,
+        "pairing {:.4} dx with the springs, {:.4} dx with the artificial stress, {:.4} dx with \
+         neither",
+        scene.1,
+        artificial.1,
+        neither.1
     );
 }
 

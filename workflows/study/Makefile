@@ -27,7 +27,11 @@
 # dx must divide the section (150 x 250 mm) and the length (2.4 m): 25, 16.67, 12.5, 10 mm do;
 # 20 and 15 mm would round the section up to 160 x 260 and 165 x 255 mm.
 #
-# Every case is the default model of ../k2000-4.4.toml (half model) run to END seconds, with
+# Every case is the default model of ../k2000-4.4.toml as it was until 2026-12-24 evening
+# (BEFORE: the artificial stress, no bars' springs, a rate-independent steel; the scene has the
+# springs and the Cowper-Symonds steel since, docs/validation.md "The defaults since 2026-12-24
+# evening"), so that the study's recorded numbers stay reproducible; `make ... BEFORE=` runs the
+# scene as it is now. Each case is the half model run to END seconds, with
 # one thread per case so that `-j2` runs two cases side by side; interrupted cases continue from
 # their newest checkpoint (../solve-or-resume.sh). The table (table.sh) lists particles, steps,
 # wall time, particle-steps/s, peak and residual deflection, time to peak and the energy
@@ -35,6 +39,7 @@
 # three finest.
 
 ROOT    := $(abspath ../..)
+BEFORE  ?= model.artificial_stress=true model.bar_hourglass=0 materials.steel.cowper_symonds_c= materials.steel.cowper_symonds_p=
 BIN     ?= $(ROOT)/target/release
 SCENE   := $(ROOT)/workflows/k2000-4.4.toml
 OUT     ?= out
@@ -55,7 +60,7 @@ tools:
 define case
 $(OUT)/$(1)/particles.bin: $(SCENE) | tools
 	@mkdir -p $$(@D)
-	$(BIN)/rcsph-prep $$< -o $$@ --set numerics.end_time=$(END) --set output.frame_every=0.005 --set output.checkpoint_every=0.005 $(foreach s,$(2),--set $(s))
+	$(BIN)/rcsph-prep $$< -o $$@ --set numerics.end_time=$(END) --set output.frame_every=0.005 --set output.checkpoint_every=0.005 $(foreach s,$(BEFORE) $(2),--set $(s))
 $(OUT)/$(1)/run/summary.json: $(OUT)/$(1)/particles.bin
 	$(ROOT)/workflows/solve-or-resume.sh $(BIN)/rcsph-solve $$< $(OUT)/$(1)/run --threads $(THREADS) --quiet
 endef
@@ -94,7 +99,7 @@ RESID := numerics.dx=0.025 numerics.end_time=0.06 output.frame_every=0.002 outpu
 define rcase
 $(OUT)/residual_$(1)/particles.bin: $(SCENE) | tools
 	@mkdir -p $$(@D)
-	$(BIN)/rcsph-prep $$< -o $$@ $(foreach s,$(RESID) $(2),--set $(s))
+	$(BIN)/rcsph-prep $$< -o $$@ $(foreach s,$(BEFORE) $(RESID) $(2),--set $(s))
 $(OUT)/residual_$(1)/run/summary.json: $(OUT)/residual_$(1)/particles.bin
 	$(ROOT)/workflows/solve-or-resume.sh $(BIN)/rcsph-solve $$< $$(@D) --threads $(THREADS) --quiet
 endef
@@ -178,7 +183,7 @@ $(OUT)/steelbox.toml: $(SCENE)
 define boxcase
 $(OUT)/$(call name,0.025,1.3,0.3)_$(1)/particles.bin: $(OUT)/steelbox.toml | tools
 	@mkdir -p $$(@D)
-	$(BIN)/rcsph-prep $$< -o $$@ --set numerics.end_time=$(END) --set output.frame_every=0.005 --set output.checkpoint_every=0.005 --set numerics.dx=0.025 $(foreach s,$(2),--set $(s))
+	$(BIN)/rcsph-prep $$< -o $$@ --set numerics.end_time=$(END) --set output.frame_every=0.005 --set output.checkpoint_every=0.005 --set numerics.dx=0.025 $(foreach s,$(BEFORE) $(2),--set $(s))
 $(OUT)/$(call name,0.025,1.3,0.3)_$(1)/run/summary.json: $(OUT)/$(call name,0.025,1.3,0.3)_$(1)/particles.bin
 	$(ROOT)/workflows/solve-or-resume.sh $(BIN)/rcsph-solve $$< $(OUT)/$(call name,0.025,1.3,0.3)_$(1)/run --threads $(THREADS) --quiet
 endef
@@ -201,7 +206,7 @@ $(OUT)/bar$(1).toml: $(SCENE)
 	  END { printf "\n[materials.bar13]\nmodel = \"von_mises\"\ndensity = %.6f\nyoungs_modulus = %.6e\npoisson_ratio = 0.3\nyield_stress = %.6e\n", 7850 * r, 202e9 * r, 366e6 * r }' $$< > $$@
 $(OUT)/$(call name,$(2),1.3,0.3)_bar$(1)/particles.bin: $(OUT)/bar$(1).toml | tools
 	@mkdir -p $$(@D)
-	$(BIN)/rcsph-prep $$< -o $$@ --set numerics.dx=$(2) --set numerics.end_time=$(3) --set output.frame_every=$(4) --set output.checkpoint_every=$(4) $(foreach s,$(5),--set $(s))
+	$(BIN)/rcsph-prep $$< -o $$@ --set numerics.dx=$(2) --set numerics.end_time=$(3) --set output.frame_every=$(4) --set output.checkpoint_every=$(4) $(foreach s,$(BEFORE) $(5),--set $(s))
 $(OUT)/$(call name,$(2),1.3,0.3)_bar$(1)/run/summary.json: $(OUT)/$(call name,$(2),1.3,0.3)_bar$(1)/particles.bin
 	$(ROOT)/workflows/solve-or-resume.sh $(BIN)/rcsph-solve $$< $$(@D) --threads $(THREADS) --quiet
 endef

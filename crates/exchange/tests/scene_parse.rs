@@ -123,7 +123,8 @@ fn bar_strain_line_needs_the_volume_form_and_round_trips() {
     assert_eq!(e.key, "model.bar_strain", "{e}");
 }
 
-/// docs/model.md 24: the bars' hourglass factor is left out of the written scene when off,
+/// docs/model.md 24: the bars' hourglass factor is left out of the written scene when off (its
+/// default, which the workflow scene overrides),
 /// round-trips when on, and outside 0..10 is refused with the key, the value and the range.
 #[test]
 fn bar_hourglass_round_trips_and_is_bounded() {
@@ -131,7 +132,9 @@ fn bar_hourglass_round_trips_and_is_bounded() {
         let sets: Vec<String> = extra.iter().map(|s| s.to_string()).collect();
         Scene::from_file(&k2000(), &sets)
     };
-    let s = with(&[]).unwrap();
+    // The workflow scene sets 1 (since 2026-12-24 evening); without the key it is off.
+    assert_eq!(with(&[]).unwrap().model.bar_hourglass, 1.0);
+    let s = with(&["model.bar_hourglass="]).unwrap();
     assert_eq!(s.model.bar_hourglass, 0.0);
     assert!(!s.to_toml_string().contains("bar_hourglass"));
     let s = with(&["model.bar_hourglass=1.5"]).unwrap();
