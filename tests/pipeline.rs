@@ -177,9 +177,11 @@ fn quick_workflow_runs_end_to_end_and_balances() {
     // The deflection relative to the support line (history.csv's relative_disp_m) is mid-span's
     // less the soffit's over the supports, to the bit. Up to the peak the beam bears on its
     // rollers, so the soffit over them moves only by the contact's give and local strain
-    // (at most 1.87 mm on this 25 mm lattice, 1.22 mm at 10 mm: docs/validation.md), not by the
-    // tens of millimetres of bending: a set in the wrong place (at mid-span, or the beam's end,
-    // which the rotation lifts by about 10 mm) fails the 5 % bound.
+    // (at most 1.87 mm on this 25 mm lattice, 3.5 % of the peak, with the old defaults, 1.22 mm
+    // at 10 mm: docs/validation.md; 2.40 mm, 6.3 % of the peak, with the stronger rate-dependent
+    // bars since 2026-12-24 evening), not by the tens of millimetres of bending: a set in the
+    // wrong place (at mid-span, or the beam's end, which the rotation lifts by about 10 mm, a
+    // quarter of the peak) fails the 10 % bound.
     let (sup, rel) = (
         column(&run, "support_line_disp_m"),
         column(&run, "relative_disp_m"),
@@ -194,7 +196,7 @@ fn quick_workflow_runs_end_to_end_and_balances() {
         rel[ipeak]
     );
     assert!(
-        moved < 0.05 * peak,
+        moved < 0.10 * peak,
         "support line moved {moved} m, peak {peak} m"
     );
 
