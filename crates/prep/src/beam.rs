@@ -39,9 +39,9 @@ fn rate_law_on_a_thin_bar(
     };
     (v.cowper_symonds_c.is_some() && across == 1 && alone && !springs).then(|| {
         "a Cowper-Symonds rate law on a bar one steel-alone particle across, without the bars' \
-         hourglass springs: the K2000 half model's bars of this kind parted at mid-span with it and the artificial stress at dx = \
-         16.7 mm, and stayed whole with the bars' hourglass springs in the artificial stress's \
-         place (model.bar_hourglass = 1, model.artificial_stress = false; docs/model.md 22, \
+         hourglass springs: the K2000 half model's bars of this kind parted at mid-span with it \
+         and the artificial stress at dx = 16.7 mm, and stayed whole with the springs in the \
+         artificial stress's place (model.bar_hourglass = 1, model.artificial_stress = false; docs/model.md 22, \
          experimental options); check the bars with `rcsph-post bars` (mirror_gap_dx)"
             .to_string()
     })
