@@ -10,10 +10,10 @@
 //! to such beams (docs/validation.md, "What the residual deflection tracks").
 //!
 //! Off (`None`), the models take the factor as exactly 1 and the step's arithmetic is that of
-//! the rate-independent model bit for bit. Experimental: at 16.7 mm, where the bars are one
+//! the rate-independent model bit for bit. The specimen scenes set it since 2026-12-24 evening,
+//! with the bars' hourglass springs: without them, at 16.7 mm, where the bars are one
 //! steel-alone 3-D particle across, it parted the K2000 half model's bars at the mirror plane
-//! (docs/model.md 22), and `rcsph-prep` notes a law on such bars when the bars' hourglass
-//! springs, which kept them whole, are off.
+//! (docs/model.md 22), and `rcsph-prep` notes a law on such bars when the springs are off.
 
 /// Cowper-Symonds parameters: `C` (1/s) and the exponent `P`.
 #[derive(Debug, Clone, Copy, PartialEq)]
