@@ -128,7 +128,11 @@ fn zigzag(pos0: &[[f64; 3]], bar: &[bool], u: f64) -> Vec<[f64; 3]> {
     pos0.iter()
         .zip(bar)
         .map(|(x, &b)| {
-            let s = if (x[0] as usize) % 2 == 0 { u } else { -u };
+            let s = if (x[0] as usize).is_multiple_of(2) {
+                u
+            } else {
+                -u
+            };
             [x[0] + if b { s } else { 0.0 }, x[1], x[2]]
         })
         .collect()

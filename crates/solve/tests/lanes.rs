@@ -1,9 +1,10 @@
 //! The AVX2 neighbour passes (`passes::lanes`) give the scalar passes' results bit for bit: the
-//! K2000 beam at 25 mm (half model with its mirror ghosts, rebar with the average velocity,
-//! artificial stress, DPPC concrete, impactor contact, erosion) stepped with either code, in
-//! each stress form and with an artificial-stress exponent other than 4 (the lanes' `powf`
-//! path), has the same positions, velocities, stresses, densities and material history in every
-//! bit. On a CPU without AVX2 both runs are scalar and the test checks only determinism.
+//! K2000 beam at 25 mm (half model with its mirror ghosts, rebar with the average
+//! velocity and the bars' hourglass springs, DPPC concrete, impactor contact, erosion) stepped
+//! with either code, in each stress form, and with the artificial stress at its exponent 4 and at
+//! 3 (the lanes' `powf` path), has the same positions, velocities, stresses, densities and
+//! material history in every bit. On a CPU without AVX2 both runs are scalar and the test checks
+//! only determinism.
 
 use rcsph_exchange::{ParticleSet, Scene};
 use rcsph_solve::passes::Code;
@@ -69,7 +70,20 @@ fn lanes_match_the_scalar_passes_bit_for_bit_in_the_density_form() {
     same_bits(&["numerics.stress_form=\"density\""], 150);
 }
 
+// The scenes' defaults leave the artificial stress off (the bars' springs instead), so the two
+// tests below switch it on: without it they would step the same passes as the first test.
+#[test]
+fn lanes_match_the_scalar_passes_bit_for_bit_with_artificial_stress() {
+    same_bits(&["model.artificial_stress=true"], 150);
+}
+
 #[test]
 fn lanes_match_the_scalar_passes_bit_for_bit_with_artificial_stress_exponent_3() {
-    same_bits(&["model.artificial_stress_n=3.0"], 150);
+    same_bits(
+        &[
+            "model.artificial_stress=true",
+            "model.artificial_stress_n=3.0",
+        ],
+        150,
+    );
 }

@@ -20,6 +20,10 @@ pub struct Summary {
     pub pair_interactions_per_s: f64,
     /// Mean neighbours per particle over the run.
     pub mean_neighbours: f64,
+    /// The neighbour passes' code this CPU ran: `scalar` or `avx2` (bit-identical; with
+    /// `numerics.kernel_correction` the passes are the scalar ones whatever this says).
+    #[serde(default)]
+    pub pass_code: String,
     pub peak_midspan_disp_m: f64,
     pub peak_midspan_time_s: f64,
     pub peak_impact_force_n: f64,

@@ -49,6 +49,16 @@ impl Code {
         Code::Scalar
     }
 
+    /// The code that runs when this one is asked for (its name in `summary.json`): `avx2` where
+    /// asked for and available, else `scalar`.
+    pub fn effective_name(self) -> &'static str {
+        if self.lanes() {
+            "avx2"
+        } else {
+            "scalar"
+        }
+    }
+
     /// Whether the lanes run: asked for and available.
     fn lanes(self) -> bool {
         #[cfg(target_arch = "x86_64")]
