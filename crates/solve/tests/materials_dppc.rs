@@ -166,6 +166,52 @@ fn compressive_damage_reaches_one_at_sqrt_eps_cru_and_stress_stays_zero() {
     assert!(crushed_at.unwrap() < 3000, "crushes during the compression");
 }
 
+/// `model.crushing_strain = "eps_cru"` (docs/model.md 25): the same hydrostatic compression
+/// crushes at a compaction of `eps_cru` (0.0647 for K2000) instead of `sqrt(eps_cru)` (0.254),
+/// with `D = (eps_v^p / eps_cru)^2` on the way, and METHOD.md's law gives `D = eps_cru` (0.065)
+/// at that compaction.
+#[test]
+fn the_eps_cru_reading_crushes_at_the_crushing_strain_limit() {
+    use rcsph_exchange::scene::CrushingStrain;
+    let spec = k2000();
+    let eps_cru = K2000_E / K2000_SC / 10000.0;
+    let e = -0.45 / 3.0;
+    let segs = [Segment::strain(3000, [e, e, e, 0.0, 0.0, 0.0])];
+    let model = Model {
+        crushing_strain: CrushingStrain::EpsCru,
+        ..Model::default()
+    };
+    let step = 0.45 / 3000.0;
+    let rows = drive(&dppc(spec.clone()), &model, 0.01, &segs);
+    let mut crushed_at = None;
+    for r in &rows {
+        if r.flags & flag::CRUSHED == 0 {
+            assert!(crushed_at.is_none(), "crushing is for ever");
+            let d = (r.eps_v_p / eps_cru).powi(2);
+            assert!((r.damage_compression - d).abs() < 1e-12);
+        } else if crushed_at.is_none() {
+            crushed_at = Some(r.step);
+            assert!(r.eps_v_p <= -eps_cru && r.eps_v_p > -eps_cru - 3.0 * step);
+            assert_eq!(r.stress, [0.0; 6]);
+        }
+    }
+    let at = crushed_at.expect("crushes during the compression");
+    // METHOD.md's law on the same path crushes later, at sqrt(eps_cru).
+    let method = drive(&dppc(spec), &Model::default(), 0.01, &segs);
+    let m_at = method
+        .iter()
+        .find(|r| r.flags & flag::CRUSHED != 0)
+        .unwrap();
+    assert!(m_at.eps_v_p <= -eps_cru.sqrt(), "{}", m_at.eps_v_p);
+    assert!(m_at.step > 3 * at, "{} against {at}", m_at.step);
+    let at_limit = method.iter().find(|r| r.eps_v_p <= -eps_cru).unwrap();
+    assert!(
+        (at_limit.damage_compression - eps_cru).abs() < 0.01,
+        "{}",
+        at_limit.damage_compression
+    );
+}
+
 /// A property of METHOD.md's reading, pinned so that a change to it is deliberate: the squared
 /// law `D = (eps_v^p)^2 / eps_cru` does not see the sign of `eps_v^p`, so a particle that has
 /// touched the cap once and then opens (the apex flow of a crack is dilatant) is counted as

@@ -171,6 +171,27 @@ pub enum ErosionStrain {
     Rate,
 }
 
+/// At which plastic compaction a concrete particle crushes: how Eq. 16 relates the compressive
+/// damage to the crushing strain limit `eps_cru` of Eq. 17 (docs/model.md 25).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum CrushingStrain {
+    /// METHOD.md's reading of Eq. 16 as printed: `D = (eps_v^p)^2 / eps_cru`, so `D = 1` at
+    /// `|eps_v^p| = sqrt(eps_cru)` (0.254 for K2000).
+    #[default]
+    SqrtEpsCru,
+    /// `D = (eps_v^p / eps_cru)^2`: `D = 1` when the compaction reaches `eps_cru` itself, as the
+    /// paper's text says ("when eps_v^p reaches the crushing strain limit eps_cru ... phi
+    /// becomes almost zero").
+    EpsCru,
+}
+
+impl CrushingStrain {
+    fn is_default(&self) -> bool {
+        *self == CrushingStrain::default()
+    }
+}
+
 /// Where a steel-alone bar particle takes its strain from (docs/model.md 23).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
@@ -204,6 +225,10 @@ pub struct Model {
     /// Plane cap on the Drucker-Prager cone.
     pub cap: bool,
     pub compression_damage: bool,
+    /// Where the compressive damage reaches 1 (docs/model.md 25). Left out of the written
+    /// scene at its default, so files without the option read as before.
+    #[serde(skip_serializing_if = "CrushingStrain::is_default")]
+    pub crushing_strain: CrushingStrain,
     pub tension_damage: TensionDamage,
     /// When a crack of the crack reading carries compression again.
     pub crack_closure: CrackClosure,
@@ -258,6 +283,7 @@ impl Default for Model {
             symmetry: Symmetry::None,
             cap: true,
             compression_damage: true,
+            crushing_strain: CrushingStrain::SqrtEpsCru,
             tension_damage: TensionDamage::FixedCrack,
             crack_closure: CrackClosure::Immediate,
             average_velocity: true,

@@ -33,17 +33,35 @@ pub const TENSILE_FRACTION: f64 = 1e-3;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Compression {
     pub eps_cru: f64,
+    /// `D = (eps_v^p / eps_cru)^2` (crushing at `eps_cru`) instead of METHOD.md's
+    /// `(eps_v^p)^2 / eps_cru` (crushing at `sqrt(eps_cru)`; docs/model.md 25).
+    pub at_eps_cru: bool,
 }
 
 impl Compression {
     pub fn new(youngs_modulus: f64, sc: f64) -> Self {
         Self {
             eps_cru: youngs_modulus / sc / 10000.0,
+            at_eps_cru: false,
         }
     }
     /// `D` of a volumetric plastic strain, capped at 1.
     pub fn damage(&self, eps_v_p: f64) -> f64 {
-        (eps_v_p * eps_v_p / self.eps_cru).min(1.0)
+        let d = if self.at_eps_cru {
+            let r = eps_v_p / self.eps_cru;
+            r * r
+        } else {
+            eps_v_p * eps_v_p / self.eps_cru
+        };
+        d.min(1.0)
+    }
+    /// The compaction `|eps_v^p|` at which `D` reaches 1.
+    pub fn crushing_compaction(&self) -> f64 {
+        if self.at_eps_cru {
+            self.eps_cru
+        } else {
+            self.eps_cru.sqrt()
+        }
     }
 }
 
@@ -282,6 +300,21 @@ mod tests {
         assert!((c.eps_cru - 0.064709595959596).abs() < 1e-12);
         assert!((c.damage(-c.eps_cru.sqrt()) - 1.0).abs() < 1e-12);
         assert!(c.damage(-0.5 * c.eps_cru.sqrt()) < 0.26);
+        assert_eq!(c.crushing_compaction(), c.eps_cru.sqrt());
+        // METHOD.md's law at the crushing strain limit itself: D = eps_cru, far from 1.
+        assert!((c.damage(-c.eps_cru) - c.eps_cru).abs() < 1e-15);
+    }
+
+    #[test]
+    fn the_eps_cru_reading_crushes_at_eps_cru() {
+        let c = Compression {
+            at_eps_cru: true,
+            ..Compression::new(20.5e9, 31.68e6)
+        };
+        assert_eq!(c.damage(-c.eps_cru), 1.0);
+        assert_eq!(c.damage(-0.5 * c.eps_cru), 0.25);
+        assert_eq!(c.damage(-2.0 * c.eps_cru), 1.0, "capped at 1");
+        assert_eq!(c.crushing_compaction(), c.eps_cru);
     }
 
     #[test]

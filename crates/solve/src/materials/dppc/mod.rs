@@ -32,7 +32,7 @@ use cap::Cap;
 use cone::Cone;
 use damage::{Compression, Reading, Tension};
 use rcsph_exchange::frame::flag;
-use rcsph_exchange::scene::{CrackClosure, Model, TensionDamage};
+use rcsph_exchange::scene::{CrackClosure, CrushingStrain, Model, TensionDamage};
 use rcsph_exchange::tensor::{deviator, j2, max_principal, trace, Sym6};
 
 /// Internal flag: the cap has yielded once, so compressive damage accumulates.
@@ -219,6 +219,15 @@ impl Dppc {
     }
     pub fn compression(&self) -> Option<&Compression> {
         self.compression.as_ref()
+    }
+
+    /// With `model.crushing_strain = "eps_cru"`: the compressive damage reaches 1 at `eps_cru`
+    /// instead of METHOD.md's `sqrt(eps_cru)` (docs/model.md 25). Nothing without the damage.
+    pub fn crushing_at(mut self, law: CrushingStrain) -> Self {
+        if let Some(c) = self.compression.as_mut() {
+            c.at_eps_cru = law == CrushingStrain::EpsCru;
+        }
+        self
     }
 
     /// The effective stress kept in the history.
