@@ -248,3 +248,30 @@ fn an_empty_override_removes_the_key() {
     let e = with(&["title=\"\""]).map(|s| s.title);
     assert_eq!(e.ok().as_deref(), Some(""));
 }
+
+/// docs/model.md 25: the crushing reading is left out of the written scene at its default
+/// (METHOD.md's), round-trips as `"eps_cru"`, and an unknown value is refused with the key and
+/// both valid values.
+#[test]
+fn crushing_strain_round_trips_and_names_its_choices() {
+    use rcsph_exchange::scene::CrushingStrain;
+    let with = |extra: &[&str]| {
+        let sets: Vec<String> = extra.iter().map(|s| s.to_string()).collect();
+        Scene::from_file(&k2000(), &sets)
+    };
+    let s = with(&[]).unwrap();
+    assert_eq!(s.model.crushing_strain, CrushingStrain::SqrtEpsCru);
+    assert!(!s.to_toml_string().contains("crushing_strain"));
+    let s = with(&["model.crushing_strain=eps_cru"]).unwrap();
+    assert_eq!(s.model.crushing_strain, CrushingStrain::EpsCru);
+    let text = s.to_toml_string();
+    assert!(text.contains("crushing_strain = \"eps_cru\""), "{text}");
+    assert_eq!(Scene::from_toml_str(&text, "roundtrip", &[]).unwrap(), s);
+    let e = with(&["model.crushing_strain=linear"]).unwrap_err();
+    assert_eq!(e.key, "model.crushing_strain", "{e}");
+    let msg = e.to_string();
+    assert!(
+        msg.contains("sqrt_eps_cru") && msg.contains("eps_cru"),
+        "{msg}"
+    );
+}
