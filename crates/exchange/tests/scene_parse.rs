@@ -5,6 +5,12 @@ fn k2000() -> std::path::PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../workflows/k2000-4.4.toml")
 }
 
+/// The K2000 workflow scene with `extra` overrides (`key=value`, as `--set` takes them).
+fn with(extra: &[&str]) -> Result<Scene, rcsph_exchange::scene::SceneError> {
+    let sets: Vec<String> = extra.iter().map(|s| s.to_string()).collect();
+    Scene::from_file(&k2000(), &sets)
+}
+
 #[test]
 fn k2000_parses_and_round_trips() {
     let s = Scene::from_file(&k2000(), &[]).unwrap();
@@ -54,10 +60,6 @@ fn errors_name_key_and_value() {
 
 #[test]
 fn crack_closure_by_opening_needs_the_crack_reading() {
-    let with = |extra: &[&str]| {
-        let sets: Vec<String> = extra.iter().map(|s| s.to_string()).collect();
-        Scene::from_file(&k2000(), &sets)
-    };
     let s = with(&["model.crack_closure=opening"]).unwrap();
     assert_eq!(
         s.model.crack_closure,
@@ -99,10 +101,6 @@ fn crack_closure_by_opening_needs_the_crack_reading() {
 #[test]
 fn bar_strain_line_needs_the_volume_form_and_round_trips() {
     use rcsph_exchange::scene::BarStrain;
-    let with = |extra: &[&str]| {
-        let sets: Vec<String> = extra.iter().map(|s| s.to_string()).collect();
-        Scene::from_file(&k2000(), &sets)
-    };
     let s = with(&[]).unwrap();
     assert_eq!(s.model.bar_strain, BarStrain::Neighbourhood);
     assert!(!s.to_toml_string().contains("bar_strain"));
@@ -128,10 +126,6 @@ fn bar_strain_line_needs_the_volume_form_and_round_trips() {
 /// round-trips when on, and outside 0..10 is refused with the key, the value and the range.
 #[test]
 fn bar_hourglass_round_trips_and_is_bounded() {
-    let with = |extra: &[&str]| {
-        let sets: Vec<String> = extra.iter().map(|s| s.to_string()).collect();
-        Scene::from_file(&k2000(), &sets)
-    };
     // The workflow scene sets 1 (since 2026-12-24 evening); without the key it is off.
     assert_eq!(with(&[]).unwrap().model.bar_hourglass, 1.0);
     let s = with(&["model.bar_hourglass="]).unwrap();
@@ -212,10 +206,6 @@ fn cowper_symonds_takes_both_parameters_or_neither() {
 /// string, not a removal.
 #[test]
 fn an_empty_override_removes_the_key() {
-    let with = |extra: &[&str]| {
-        let sets: Vec<String> = extra.iter().map(|s| s.to_string()).collect();
-        Scene::from_file(&k2000(), &sets)
-    };
     let law = [
         "materials.steel.cowper_symonds_c=40.4",
         "materials.steel.cowper_symonds_p=5",
@@ -255,10 +245,6 @@ fn an_empty_override_removes_the_key() {
 #[test]
 fn crushing_strain_round_trips_and_names_its_choices() {
     use rcsph_exchange::scene::CrushingStrain;
-    let with = |extra: &[&str]| {
-        let sets: Vec<String> = extra.iter().map(|s| s.to_string()).collect();
-        Scene::from_file(&k2000(), &sets)
-    };
     let s = with(&[]).unwrap();
     assert_eq!(s.model.crushing_strain, CrushingStrain::SqrtEpsCru);
     assert!(!s.to_toml_string().contains("crushing_strain"));

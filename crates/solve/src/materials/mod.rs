@@ -361,26 +361,23 @@ fn build_spec(
             m.poisson_ratio,
         )),
         MaterialSpec::VonMises(m) => Box::new(von_mises::VonMises::new(&von_mises_params(m, s))),
-        MaterialSpec::Dppc(m) => Box::new(
-            dppc::Dppc::new(
-                &dppc::DppcParams {
-                    density: m.density * s,
-                    youngs_modulus: m.youngs_modulus * s,
-                    poisson_ratio: m.poisson_ratio,
-                    compressive_strength: m.compressive_strength * s,
-                    tensile_strength: m.tensile_strength * s,
-                    fracture_energy: m.fracture_energy * s,
-                    hardening_modulus: m.hardening_modulus * s,
-                    cap_factor: m.cap_factor,
-                    cap_initial: m.cap_initial,
-                    // sqrt(sc) in MPa, the scale of the interlock law (a stress, so scaled by s).
-                    interlock_strength: (m.compressive_strength / 1e6).sqrt() * 1e6 * s,
-                    aggregate_size: m.aggregate_size,
-                },
-                &dppc::Switches::from_model(switches),
-            )
-            .crushing_at(switches.crushing_strain),
-        ),
+        MaterialSpec::Dppc(m) => Box::new(dppc::Dppc::new(
+            &dppc::DppcParams {
+                density: m.density * s,
+                youngs_modulus: m.youngs_modulus * s,
+                poisson_ratio: m.poisson_ratio,
+                compressive_strength: m.compressive_strength * s,
+                tensile_strength: m.tensile_strength * s,
+                fracture_energy: m.fracture_energy * s,
+                hardening_modulus: m.hardening_modulus * s,
+                cap_factor: m.cap_factor,
+                cap_initial: m.cap_initial,
+                // sqrt(sc) in MPa, the scale of the interlock law (a stress, so scaled by s).
+                interlock_strength: (m.compressive_strength / 1e6).sqrt() * 1e6 * s,
+                aggregate_size: m.aggregate_size,
+            },
+            &dppc::Switches::from_model(switches),
+        )),
     }
 }
 

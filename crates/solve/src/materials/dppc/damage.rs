@@ -23,6 +23,7 @@
 
 use crate::materials::StrainStep;
 use nalgebra::Matrix3;
+use rcsph_exchange::scene::CrushingStrain;
 use rcsph_exchange::tensor::{from_matrix, principal_frame, to_matrix, Sym6};
 
 /// A principal direction takes tensile damage only where the effective stress across it is
@@ -39,10 +40,10 @@ pub struct Compression {
 }
 
 impl Compression {
-    pub fn new(youngs_modulus: f64, sc: f64) -> Self {
+    pub fn new(youngs_modulus: f64, sc: f64, crushing: CrushingStrain) -> Self {
         Self {
             eps_cru: youngs_modulus / sc / 10000.0,
-            at_eps_cru: false,
+            at_eps_cru: crushing == CrushingStrain::EpsCru,
         }
     }
     /// `D` of a volumetric plastic strain, capped at 1.
@@ -54,14 +55,6 @@ impl Compression {
             eps_v_p * eps_v_p / self.eps_cru
         };
         d.min(1.0)
-    }
-    /// The compaction `|eps_v^p|` at which `D` reaches 1.
-    pub fn crushing_compaction(&self) -> f64 {
-        if self.at_eps_cru {
-            self.eps_cru
-        } else {
-            self.eps_cru.sqrt()
-        }
     }
 }
 
@@ -296,25 +289,20 @@ mod tests {
 
     #[test]
     fn crushing_strain_is_sqrt_eps_cru() {
-        let c = Compression::new(20.5e9, 31.68e6);
+        let c = Compression::new(20.5e9, 31.68e6, CrushingStrain::SqrtEpsCru);
         assert!((c.eps_cru - 0.064709595959596).abs() < 1e-12);
         assert!((c.damage(-c.eps_cru.sqrt()) - 1.0).abs() < 1e-12);
         assert!(c.damage(-0.5 * c.eps_cru.sqrt()) < 0.26);
-        assert_eq!(c.crushing_compaction(), c.eps_cru.sqrt());
         // METHOD.md's law at the crushing strain limit itself: D = eps_cru, far from 1.
         assert!((c.damage(-c.eps_cru) - c.eps_cru).abs() < 1e-15);
     }
 
     #[test]
     fn the_eps_cru_reading_crushes_at_eps_cru() {
-        let c = Compression {
-            at_eps_cru: true,
-            ..Compression::new(20.5e9, 31.68e6)
-        };
+        let c = Compression::new(20.5e9, 31.68e6, CrushingStrain::EpsCru);
         assert_eq!(c.damage(-c.eps_cru), 1.0);
         assert_eq!(c.damage(-0.5 * c.eps_cru), 0.25);
         assert_eq!(c.damage(-2.0 * c.eps_cru), 1.0, "capped at 1");
-        assert_eq!(c.crushing_compaction(), c.eps_cru);
     }
 
     #[test]

@@ -63,6 +63,8 @@ pub struct DppcParams {
 pub struct Switches {
     pub cap: bool,
     pub compression_damage: bool,
+    /// Where the compressive damage reaches 1 (`model.crushing_strain`, docs/model.md 25).
+    pub crushing: CrushingStrain,
     pub tension: Option<Reading>,
     /// The crack readings keep each crack's opening, and a crack carries compression only once
     /// that is taken back (`model.crack_closure = "opening"`; the fixed crack always does, the
@@ -83,6 +85,7 @@ impl Switches {
         Self {
             cap: m.cap,
             compression_damage: m.compression_damage,
+            crushing: m.crushing_strain,
             tension,
             track_opening: tension.is_some_and(Reading::cuts)
                 && m.crack_closure == CrackClosure::Opening,
@@ -93,6 +96,7 @@ impl Switches {
         Self {
             cap: false,
             compression_damage: false,
+            crushing: CrushingStrain::SqrtEpsCru,
             tension: None,
             track_opening: false,
         }
@@ -154,8 +158,8 @@ impl Dppc {
         let (lambda, mu) = lame(p.youngs_modulus, p.poisson_ratio);
         let sc = p.compressive_strength;
         let cap = sw.cap.then(|| Cap::new(sc, p.cap_factor, p.cap_initial));
-        let compression =
-            (sw.cap && sw.compression_damage).then(|| Compression::new(p.youngs_modulus, sc));
+        let compression = (sw.cap && sw.compression_damage)
+            .then(|| Compression::new(p.youngs_modulus, sc, sw.crushing));
         let tension = sw
             .tension
             .map(|r| Tension::new(p.youngs_modulus, p.tensile_strength, p.fracture_energy, r));
@@ -219,15 +223,6 @@ impl Dppc {
     }
     pub fn compression(&self) -> Option<&Compression> {
         self.compression.as_ref()
-    }
-
-    /// With `model.crushing_strain = "eps_cru"`: the compressive damage reaches 1 at `eps_cru`
-    /// instead of METHOD.md's `sqrt(eps_cru)` (docs/model.md 25). Nothing without the damage.
-    pub fn crushing_at(mut self, law: CrushingStrain) -> Self {
-        if let Some(c) = self.compression.as_mut() {
-            c.at_eps_cru = law == CrushingStrain::EpsCru;
-        }
-        self
     }
 
     /// The effective stress kept in the history.

@@ -28,6 +28,7 @@ fn all_on() -> Switches {
     Switches {
         cap: true,
         compression_damage: true,
+        crushing: CrushingStrain::SqrtEpsCru,
         tension: Some(Reading::Scalar),
         track_opening: false,
     }
@@ -228,6 +229,7 @@ fn switched_off_parts_are_not_stored() {
         n(Switches {
             cap: true,
             compression_damage: true,
+            crushing: CrushingStrain::SqrtEpsCru,
             tension: None,
             track_opening: false,
         }),
@@ -890,6 +892,7 @@ fn history_names_follow_the_layout_for_every_switch() {
                     let sw = Switches {
                         cap,
                         compression_damage,
+                        crushing: CrushingStrain::SqrtEpsCru,
                         tension,
                         track_opening,
                     };
