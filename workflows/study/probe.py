@@ -12,9 +12,10 @@ K2000 section (150 x 250 mm) unless given.
                                    of the concrete and of the steel cells, and the bars' stress
   probe.py side-uz VTU DX X0       vertical displacement (mm) of the side-face row from x = X0
                                    (E eroded, C crushed)
-  probe.py crushed RUN             crushed particles: how many have a positive total volumetric
+  probe.py crushed RUN [DEPTH]     crushed particles: how many have a positive total volumetric
                                    strain (its median), how many lie in the bottom half of the
-                                   section and more than 0.2 m from mid-span
+                                   section (DEPTH, default 0.25 m) and more than 0.2 m from
+                                   mid-span, and the box and rows of their initial positions
   probe.py cap RUN SC DEPTH         concrete particles whose cap has yielded (compression damage
                                    D > 0, which starts there): how many, how many within 20 mm of
                                    the top face (initial z > DEPTH - 0.02), the largest D, and the
@@ -168,6 +169,13 @@ def crushed(run, depth=0.25):
         med = np.median(ev[c]) if c.any() else 0.0
         print(name, "crushed %d, with tr(eps) > 0 %d (median %+.3f), bottom half %d, x > 0.2 m %d"
               % (c.sum(), (c & (ev > 0)).sum(), med, (c & (x0[:, 2] < 0.5 * depth)).sum(), (c & (x0[:, 0] > 0.2)).sum()))
+        if c.any():
+            # Where they started: the box of their initial positions and their count per row.
+            lo, hi = x0[c].min(axis=0), x0[c].max(axis=0)
+            zs, n = np.unique(np.round(x0[c, 2], 4), return_counts=True)
+            print("  initial x %.4f-%.4f y %.4f-%.4f z %.4f-%.4f m; per initial z: %s"
+                  % (lo[0], hi[0], lo[1], hi[1], lo[2], hi[2],
+                     ", ".join("%.4f: %d" % (z, k) for z, k in zip(zs, n))))
 
 
 def cap(run, sc, depth):
@@ -507,7 +515,7 @@ if __name__ == "__main__":
     elif cmd == "side-uz":
         side_uz(args[0], float(args[1]), float(args[2]))
     elif cmd == "crushed":
-        crushed(args[0])
+        crushed(args[0], *map(float, args[1:2]))
     elif cmd == "overstrength":
         overstrength(args[0])
     elif cmd == "cap":
