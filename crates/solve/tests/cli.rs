@@ -248,10 +248,23 @@ fn restart_and_thread_count_are_bit_identical() {
     let own = all - stem.trim_start_matches("ckpt_").parse::<u64>().unwrap();
     assert!(own > 0 && own < all, "{own} of {all}");
     assert_eq!(sb["steps_this_run"].as_u64(), Some(own));
-    // Which passes ran: the scalar ones when asked, else the fastest this CPU has.
+    // Which passes ran: the scalar ones when asked or with the corrected gradient (which the
+    // lanes do not have), else the fastest this CPU has.
     assert_eq!(json(&d)["pass_code"].as_str(), Some("scalar"));
-    let fastest = rcsph_solve::passes::Code::fastest().effective_name();
+    let fastest = rcsph_solve::passes::Code::fastest().ran(false, false);
     assert_eq!(sa["pass_code"].as_str(), Some(fastest));
+    let e = dir.path().join("e");
+    let o = solve(&[
+        s(&set),
+        "-o",
+        s(&e),
+        "--end-time",
+        "2e-5",
+        "--set",
+        "numerics.kernel_correction=true",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(json(&e)["pass_code"].as_str(), Some("scalar"));
     let rate = p.len() as f64 * own as f64 / sb["wall_s"].as_f64().unwrap();
     let reported = sb["particle_steps_per_s"].as_f64().unwrap();
     assert!(

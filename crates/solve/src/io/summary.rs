@@ -20,8 +20,8 @@ pub struct Summary {
     pub pair_interactions_per_s: f64,
     /// Mean neighbours per particle over the run.
     pub mean_neighbours: f64,
-    /// The neighbour passes' code this CPU ran: `scalar` or `avx2` (bit-identical; with
-    /// `numerics.kernel_correction` the passes are the scalar ones whatever this says).
+    /// The neighbour passes' code that ran (`passes::Code::ran`, bit-identical results):
+    /// `scalar`, `avx2`, or `avx2 rates, scalar forces` with the bars' line strain.
     #[serde(default)]
     pub pass_code: String,
     pub peak_midspan_disp_m: f64,

@@ -49,13 +49,14 @@ impl Code {
         Code::Scalar
     }
 
-    /// The code that runs when this one is asked for (its name in `summary.json`): `avx2` where
-    /// asked for and available, else `scalar`.
-    pub fn effective_name(self) -> &'static str {
-        if self.lanes() {
-            "avx2"
-        } else {
-            "scalar"
+    /// The code that runs the two neighbour passes when this one is asked for (its name in
+    /// `summary.json`): `avx2` where asked for and available; the corrected gradient makes both
+    /// passes scalar, the bars' own line strain (`model.bar_strain = "line"`) the force pass.
+    pub fn ran(self, corrected: bool, bar_lines: bool) -> &'static str {
+        match (self.lanes() && !corrected, bar_lines) {
+            (false, _) => "scalar",
+            (true, false) => "avx2",
+            (true, true) => "avx2 rates, scalar forces",
         }
     }
 
@@ -613,6 +614,23 @@ fn acc_impl<const AS: bool, const CORR: bool, const VOL: bool>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `summary.json` names what the dispatch in `rates` and `accelerations` runs: the lanes
+    /// have neither the corrected gradient nor, in the force pass, the bars' line strain.
+    #[test]
+    fn the_reported_code_is_the_one_the_passes_dispatch_to() {
+        assert_eq!(Code::Scalar.ran(false, false), "scalar");
+        assert_eq!(Code::Avx2.ran(true, false), "scalar");
+        assert_eq!(Code::Avx2.ran(true, true), "scalar");
+        let lanes = Code::fastest() == Code::Avx2;
+        let (plain, lines) = if lanes {
+            ("avx2", "avx2 rates, scalar forces")
+        } else {
+            ("scalar", "scalar")
+        };
+        assert_eq!(Code::Avx2.ran(false, false), plain);
+        assert_eq!(Code::Avx2.ran(false, true), lines);
+    }
 
     /// A 9^3 lattice (dx = 1, h = 1.3) whose half x < 4.5 has density `rho_left` and the rest
     /// 2350, under the uniform stress `sigma` and the linear velocity `v = G x`: the velocity

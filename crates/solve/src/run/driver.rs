@@ -123,7 +123,13 @@ impl Solver {
             // Both neighbour passes visit every ordered pair.
             pair_interactions_per_s: 2.0 * self.pairs as f64 / wall.max(1e-12),
             mean_neighbours: self.pairs as f64 / (n as f64 * steps.max(1) as f64),
-            pass_code: self.code.effective_name().to_string(),
+            pass_code: self
+                .code
+                .ran(
+                    self.scene.numerics.kernel_correction,
+                    !self.d.group.is_empty(),
+                )
+                .to_string(),
             peak_midspan_disp_m: self.peaks.midspan,
             peak_midspan_time_s: self.peaks.midspan_time,
             peak_impact_force_n: self.peaks.force,
