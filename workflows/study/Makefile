@@ -28,10 +28,11 @@
 # 20 and 15 mm would round the section up to 160 x 260 and 165 x 255 mm.
 #
 # Every case is the default model of ../k2000-4.4.toml as it was until 2026-12-24 evening
-# (BEFORE: the artificial stress, no bars' springs, a rate-independent steel; the scene has the
-# springs and the Cowper-Symonds steel since, docs/validation.md "The defaults since 2026-12-24
-# evening"), so that the study's recorded numbers stay reproducible; `make ... BEFORE=` runs the
-# scene as it is now. Each case is the half model run to END seconds, with
+# (BEFORE: the artificial stress, no bars' springs, a rate-independent steel, METHOD.md's
+# crushing at sqrt(eps_cru); the scene has the springs and the Cowper-Symonds steel since,
+# docs/validation.md "The defaults since 2026-12-24 evening", and crushing at eps_cru since
+# 2026-12-25), so that the study's recorded numbers stay reproducible; `make ... BEFORE=` runs
+# the scene as it is now. Each case is the half model run to END seconds, with
 # one thread per case so that `-j2` runs two cases side by side; interrupted cases continue from
 # their newest checkpoint (../solve-or-resume.sh). The table (table.sh) lists particles, steps,
 # wall time, particle-steps/s, peak and residual deflection, time to peak and the energy
@@ -39,7 +40,7 @@
 # three finest.
 
 ROOT    := $(abspath ../..)
-BEFORE  ?= model.artificial_stress=true model.bar_hourglass=0 materials.steel.cowper_symonds_c= materials.steel.cowper_symonds_p=
+BEFORE  ?= model.artificial_stress=true model.bar_hourglass=0 materials.steel.cowper_symonds_c= materials.steel.cowper_symonds_p= model.crushing_strain=sqrt_eps_cru
 BIN     ?= $(ROOT)/target/release
 SCENE   := $(ROOT)/workflows/k2000-4.4.toml
 OUT     ?= out
