@@ -239,17 +239,19 @@ fn an_empty_override_removes_the_key() {
     assert_eq!(e.ok().as_deref(), Some(""));
 }
 
-/// docs/model.md 25: the crushing reading is left out of the written scene at its default
-/// (METHOD.md's), round-trips as `"eps_cru"`, and an unknown value is refused with the key and
-/// both valid values.
+/// docs/model.md 25: the crushing reading defaults to METHOD.md's and is then left out of the
+/// written scene; the specimen scene's `"eps_cru"` round-trips; an unknown value is refused with
+/// the key and both valid values.
 #[test]
 fn crushing_strain_round_trips_and_names_its_choices() {
     use rcsph_exchange::scene::CrushingStrain;
+    for unset in ["model.crushing_strain=", "model.crushing_strain=sqrt_eps_cru"] {
+        let s = with(&[unset]).unwrap();
+        assert_eq!(s.model.crushing_strain, CrushingStrain::SqrtEpsCru, "{unset}");
+        assert!(!s.to_toml_string().contains("crushing_strain"), "{unset}");
+    }
     let s = with(&[]).unwrap();
-    assert_eq!(s.model.crushing_strain, CrushingStrain::SqrtEpsCru);
-    assert!(!s.to_toml_string().contains("crushing_strain"));
-    let s = with(&["model.crushing_strain=eps_cru"]).unwrap();
-    assert_eq!(s.model.crushing_strain, CrushingStrain::EpsCru);
+    assert_eq!(s.model.crushing_strain, CrushingStrain::EpsCru, "the scene's, since 2026-12-25");
     let text = s.to_toml_string();
     assert!(text.contains("crushing_strain = \"eps_cru\""), "{text}");
     assert_eq!(Scene::from_toml_str(&text, "roundtrip", &[]).unwrap(), s);
