@@ -245,13 +245,24 @@ fn an_empty_override_removes_the_key() {
 #[test]
 fn crushing_strain_round_trips_and_names_its_choices() {
     use rcsph_exchange::scene::CrushingStrain;
-    for unset in ["model.crushing_strain=", "model.crushing_strain=sqrt_eps_cru"] {
+    for unset in [
+        "model.crushing_strain=",
+        "model.crushing_strain=sqrt_eps_cru",
+    ] {
         let s = with(&[unset]).unwrap();
-        assert_eq!(s.model.crushing_strain, CrushingStrain::SqrtEpsCru, "{unset}");
+        assert_eq!(
+            s.model.crushing_strain,
+            CrushingStrain::SqrtEpsCru,
+            "{unset}"
+        );
         assert!(!s.to_toml_string().contains("crushing_strain"), "{unset}");
     }
     let s = with(&[]).unwrap();
-    assert_eq!(s.model.crushing_strain, CrushingStrain::EpsCru, "the scene's, since 2026-12-25");
+    assert_eq!(
+        s.model.crushing_strain,
+        CrushingStrain::EpsCru,
+        "the scene's, since 2026-12-25"
+    );
     let text = s.to_toml_string();
     assert!(text.contains("crushing_strain = \"eps_cru\""), "{text}");
     assert_eq!(Scene::from_toml_str(&text, "roundtrip", &[]).unwrap(), s);
