@@ -53,11 +53,25 @@ impl Code {
     /// `summary.json`): `avx2` where asked for and available; the corrected gradient makes both
     /// passes scalar, the bars' own line strain (`model.bar_strain = "line"`) the force pass.
     pub fn ran(self, corrected: bool, bar_lines: bool) -> &'static str {
-        match (self.lanes() && !corrected, bar_lines) {
-            (false, _) => "scalar",
-            (true, false) => "avx2",
-            (true, true) => "avx2 rates, scalar forces",
+        match (
+            self.rates_in_lanes(corrected),
+            self.forces_in_lanes(corrected, bar_lines),
+        ) {
+            (true, true) => "avx2",
+            (true, false) => "avx2 rates, scalar forces",
+            _ => "scalar",
         }
+    }
+
+    /// Whether pass 1 runs in lanes: they have no corrected gradient.
+    fn rates_in_lanes(self, corrected: bool) -> bool {
+        self.lanes() && !corrected
+    }
+
+    /// Whether pass 2 runs in lanes: they have neither the corrected gradient nor the bars'
+    /// line strain.
+    fn forces_in_lanes(self, corrected: bool, bar_lines: bool) -> bool {
+        self.rates_in_lanes(corrected) && !bar_lines
     }
 
     /// Whether the lanes run: asked for and available.
@@ -249,7 +263,7 @@ pub fn rates(
     pairs.prepare(out.count.len(), nb.stride());
     let (psi, tags) = xsph.unwrap_or((0.0, &[]));
     #[cfg(target_arch = "x86_64")]
-    if code.lanes() && !correct {
+    if code.rates_in_lanes(correct) {
         const_dispatch2!(
             (xsph.is_some(), volume),
             lanes::rates(nb, e, out, psi, tags, pairs)
@@ -480,7 +494,7 @@ pub fn accelerations(
     let volume = !e.irho.is_empty();
     let (w_dx, n) = m.artificial_stress.unwrap_or((1.0, 0.0));
     #[cfg(target_arch = "x86_64")]
-    if code.lanes() && !corr && e.group.is_empty() {
+    if code.forces_in_lanes(corr, !e.group.is_empty()) {
         const_dispatch2!(
             (m.artificial_stress.is_some(), volume),
             lanes::accelerations(pairs, count, e, m, w_dx, n, acc, visc)
