@@ -65,6 +65,13 @@ K2000 section (150 x 250 mm) unless given.
   probe.py energies RUN T1,T2,...  RUN/history.csv's first row at or after each time (ms): the
                                    deflection relative to the support line and the support line's
                                    own (mm), and the energy columns (J, of the model as run)
+  probe.py indentation RUN T1,T2,...
+                                   RUN/history.csv's first row at or after each time (ms) and at
+                                   the peak: the impactor's travel from its first position, the
+                                   mid-span deflection (the soffit's, as the solver measures it),
+                                   and their difference, which is how much the section under the
+                                   impactor has shortened (local crushing and indentation, plus
+                                   the section's elastic squeeze); then the dissipated energies
   probe.py line-share [ETA]        on a cubic lattice at h = ETA dx (default 1.3): the share of a
                                    particle's L_xx weight that its neighbours on the x axis carry
                                    (a bar one particle across: its own line's share)
@@ -490,6 +497,25 @@ def energies(run, times):
                                 "internal_j", "kinetic_j", "input_j"))))
 
 
+def indentation(run, times):
+    # The impactor starts on the top face (impactor_pos_m of row 0), so its travel less the
+    # soffit's deflection is the section's shortening under it: what goes into the contact
+    # zone rather than into bending.
+    h = np.genfromtxt(run + "/history.csv", delimiter=",", names=True)
+    t = h["time_s"] * 1e3
+    travel = 1e3 * (h["impactor_pos_m"][0] - h["impactor_pos_m"])
+    d = 1e3 * h["midspan_disp_m"]
+    rows = [np.searchsorted(t, T - 1e-9) for T in times]
+    rows = [i for i in rows if i < len(t)] + [int(d.argmax())]
+    print("t_ms travel_mm deflection_mm shortening_mm viscous_j material_dissipation_j "
+          "crushed eroded")
+    for i in rows:
+        print("%.2f %.2f %.2f %.2f %.1f %.1f %d %d" % (
+            t[i], travel[i], d[i], travel[i] - d[i], h["viscous_j"][i],
+            h["material_dissipation_j"][i], h["crushed"][i], h["eroded"][i]))
+    print("(last row the peak deflection)")
+
+
 def reaction(run, window_ms, from_ms=0.0):
     h = np.genfromtxt(run + "/history.csv", delimiter=",", names=True)
     t, f = h["time_s"] * 1e3, h["support_force_n"] / 1e3
@@ -538,6 +564,8 @@ if __name__ == "__main__":
         rows(args[0])
     elif cmd == "energies":
         energies(args[0], [float(x) for x in args[1].split(",")])
+    elif cmd == "indentation":
+        indentation(args[0], [float(x) for x in args[1].split(",")])
     elif cmd == "line-share":
         line_share(float(args[0]) if args else 1.3)
     elif cmd == "reaction":
