@@ -72,6 +72,12 @@ K2000 section (150 x 250 mm) unless given.
                                    and their difference, which is how much the section under the
                                    impactor has shortened (local crushing and indentation, plus
                                    the section's elastic squeeze); then the dissipated energies
+  probe.py fast VTU DX RHO [SPEED]
+                                   particles faster than SPEED (m/s, default 5) in one frame: their
+                                   initial position, speed, eroded / crushed flags, and their
+                                   kinetic energy taking each as a concrete cell of mass RHO DX^3;
+                                   then the frame's fastest speed (debris thrown out of a beam
+                                   whose own particles move at most at the impactor's speed)
   probe.py line-share [ETA]        on a cubic lattice at h = ETA dx (default 1.3): the share of a
                                    particle's L_xx weight that its neighbours on the x axis carry
                                    (a bar one particle across: its own line's share)
@@ -103,6 +109,14 @@ import meshio
 import numpy as np
 
 BINS = [0.0, 0.2, 0.4, 0.6, 0.8, 1.0, 1.2]
+
+
+def history(run):
+    """RUN/history.csv as a structured array; a run still writing may end in a partial row, so
+    only whole rows are read."""
+    lines = open(run + "/history.csv").read().splitlines()
+    lines = [l for l in lines if l.count(",") == lines[0].count(",")]
+    return np.genfromtxt(lines, delimiter=",", names=True)
 
 
 def frames(run):
@@ -417,10 +431,7 @@ def column(run, dx, depth=0.25, band=0.05):
 
 
 def timeline(run, times):
-    lines = open(run + "/history.csv").read().splitlines()
-    # A run still writing may end in a partial row: keep whole rows only.
-    lines = [l for l in lines if l.count(",") == lines[0].count(",")]
-    h = np.genfromtxt(lines, delimiter=",", names=True)
+    h = history(run)
     t = h["time_s"] * 1e3
     cols = {"t (ms)": [], "mid-span deflection (mm)": [], "impactor velocity (m/s)": [],
             "support reaction, mean of the ms before (kN)": [], "cracked / crushed / eroded": [],
@@ -483,7 +494,7 @@ def rows(vtu):
 
 
 def energies(run, times):
-    h = np.genfromtxt(run + "/history.csv", delimiter=",", names=True)
+    h = history(run)
     t = h["time_s"] * 1e3
     print("t_ms relative_mm support_line_mm artificial_stress_j viscous_j "
           "material_dissipation_j internal_j kinetic_j input_j")
@@ -501,7 +512,7 @@ def indentation(run, times):
     # The impactor starts on the top face (impactor_pos_m of row 0), so its travel less the
     # soffit's deflection is the section's shortening under it: what goes into the contact
     # zone rather than into bending.
-    h = np.genfromtxt(run + "/history.csv", delimiter=",", names=True)
+    h = history(run)
     t = h["time_s"] * 1e3
     travel = 1e3 * (h["impactor_pos_m"][0] - h["impactor_pos_m"])
     d = 1e3 * h["midspan_disp_m"]
@@ -516,8 +527,22 @@ def indentation(run, times):
     print("(last row the peak deflection)")
 
 
+def fast(vtu, dx, rho, speed=5.0):
+    m = meshio.read(vtu)
+    d = m.point_data
+    x0 = m.points - d["displacement"]
+    v = np.linalg.norm(d["velocity"], axis=1)
+    sel = np.flatnonzero(v > speed)
+    for i in sel:
+        print("initial (%.4f, %.4f, %.4f) m  %.2f m/s  eroded %d  crushed %d" % (
+            *x0[i], v[i], d["eroded"][i], d["crushed"][i]))
+    ke = 0.5 * rho * dx ** 3 * (v[sel] ** 2).sum()
+    print("%d faster than %g m/s, kinetic energy %.3f J; fastest particle %.2f m/s" % (
+        len(sel), speed, ke, v.max()))
+
+
 def reaction(run, window_ms, from_ms=0.0):
-    h = np.genfromtxt(run + "/history.csv", delimiter=",", names=True)
+    h = history(run)
     t, f = h["time_s"] * 1e3, h["support_force_n"] / 1e3
     out = []
     lo = from_ms
@@ -566,6 +591,8 @@ if __name__ == "__main__":
         energies(args[0], [float(x) for x in args[1].split(",")])
     elif cmd == "indentation":
         indentation(args[0], [float(x) for x in args[1].split(",")])
+    elif cmd == "fast":
+        fast(args[0], *map(float, args[1:4]))
     elif cmd == "line-share":
         line_share(float(args[0]) if args else 1.3)
     elif cmd == "reaction":
