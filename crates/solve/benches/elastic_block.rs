@@ -6,9 +6,13 @@
 //!
 //! `cargo bench -p rcsph-solve` (env `RCSPH_BENCH_N` = particles per edge, `RCSPH_BENCH_STEPS`,
 //! `RCSPH_BENCH_FORM` = `volume` (default) or `density`, the `numerics.stress_form`,
-//! `RCSPH_BENCH_MODES` = `reused`, `fresh` or `both`, `RCSPH_BENCH_CODE` = `scalar` to time
-//! the scalar passes where the CPU runs the AVX2 ones, `RCSPH_BENCH_THREADS` = `1`, `2` or
-//! `both`).
+//! `RCSPH_BENCH_MODES` = `reused`, `fresh` or `both`, `RCSPH_BENCH_CODE` = the passes' code,
+//! `scalar`, `avx2`, `avx512vl` or `fastest` (default; `passes::Code`), `RCSPH_BENCH_THREADS` =
+//! `1`, `2` or `both`, `RCSPH_BENCH_MARGIN` = the passes' pair margin as a share of the skin
+//! (`passes::Pairs`) or `default`; 0 selects the pairs inside the support again at every step).
+//! Several codes or margins, comma-separated, make one solver for each combination; they step in
+//! turn, one step each, each timed on its own, so that the machine's drift (+-30 % between runs
+//! here) falls on all of them alike.
 
 #[path = "../tests/common/mod.rs"]
 mod common;
@@ -54,15 +58,42 @@ fn main() {
         ],
     );
     let n = set.len();
-    // `RCSPH_BENCH_CODE` = `scalar` or the fastest this CPU runs (default): the passes' code.
-    let code = match std::env::var("RCSPH_BENCH_CODE").as_deref() {
-        Ok("scalar") => Code::Scalar,
-        _ => Code::fastest(),
-    };
-    println!("elastic block: {n} particles ({edge}^3), eta 1.3, stress form {form}, passes {code:?}, {steps} timed steps after 2 warm-up steps");
+    let margins: Vec<Option<f64>> = std::env::var("RCSPH_BENCH_MARGIN")
+        .unwrap_or_else(|_| "default".into())
+        .split(',')
+        .map(|m| match m.trim() {
+            "default" => None,
+            x => Some(x.parse().expect("RCSPH_BENCH_MARGIN: numbers or `default`")),
+        })
+        .collect();
+    let codes: Vec<Code> = std::env::var("RCSPH_BENCH_CODE")
+        .unwrap_or_else(|_| "fastest".into())
+        .split(',')
+        .map(|c| match c.trim() {
+            "scalar" => Code::Scalar,
+            "avx2" => Code::Avx2,
+            "avx512vl" => Code::Avx512Vl,
+            "fastest" => Code::fastest(),
+            x => panic!("RCSPH_BENCH_CODE: {x} is none of scalar, avx2, avx512vl, fastest"),
+        })
+        .collect();
+    let variants: Vec<(Code, Option<f64>)> = codes
+        .iter()
+        .flat_map(|&c| margins.iter().map(move |&m| (c, m)))
+        .collect();
+    let margin_name = |m: &Option<f64>| m.map_or("default".to_string(), |m| format!("{m}"));
+    println!("elastic block: {n} particles ({edge}^3), eta 1.3, stress form {form}, {steps} timed steps after 2 warm-up steps");
     println!(
-        "{:>7} {:>14} {:>16} {:>20} {:>11} {:>8}",
-        "threads", "s/step", "particle-steps/s", "pair interactions/s", "neighbours", "scaling"
+        "{:>7} {:>14} {:>16} {:>20} {:>11} {:>8} {:>10} {:>8} {:>9}",
+        "threads",
+        "s/step",
+        "particle-steps/s",
+        "pair interactions/s",
+        "neighbours",
+        "scaling",
+        "selections",
+        "margin",
+        "passes"
     );
     // `RCSPH_BENCH_MODES` = `reused`, `fresh` or `both` (default): which of the two to run, so
     // that a profile of one is not mixed with the other.
@@ -88,37 +119,63 @@ fn main() {
                 "lists reused through the skin:"
             }
         );
-        let mut base = None;
+        let mut base: Vec<Option<f64>> = vec![None; variants.len()];
         for &threads in &thread_counts {
             let pool = rayon::ThreadPoolBuilder::new()
                 .num_threads(threads)
                 .build()
                 .unwrap();
-            let (per_step, nbrs) = pool.install(|| {
-                let mut s = Solver::new(&set, sc.clone()).unwrap();
-                s.set_pass_code(code);
-                s.step();
-                s.step();
-                let t0 = Instant::now();
+            let rows = pool.install(|| {
+                let mut solvers: Vec<Solver> = variants
+                    .iter()
+                    .map(|(code, m)| {
+                        let mut s = Solver::new(&set, sc.clone()).unwrap();
+                        s.set_pass_code(*code);
+                        if let Some(m) = m {
+                            s.set_pair_margin(*m);
+                        }
+                        s.step();
+                        s.step();
+                        s
+                    })
+                    .collect();
+                let before: Vec<u64> = solvers.iter().map(|s| s.pair_selections()).collect();
+                let mut wall = vec![0.0; solvers.len()];
                 for _ in 0..steps {
-                    if fresh {
-                        s.invalidate_neighbours();
+                    for (s, w) in solvers.iter_mut().zip(&mut wall) {
+                        if fresh {
+                            s.invalidate_neighbours();
+                        }
+                        let t0 = Instant::now();
+                        s.step();
+                        *w += t0.elapsed().as_secs_f64();
                     }
-                    s.step();
                 }
-                (
-                    t0.elapsed().as_secs_f64() / steps as f64,
-                    s.neighbour_pairs() as f64 / n as f64,
-                )
+                solvers
+                    .iter()
+                    .zip(wall)
+                    .zip(before)
+                    .map(|((s, w), b)| {
+                        (
+                            w / steps as f64,
+                            s.neighbour_pairs() as f64 / n as f64,
+                            s.pair_selections() - b,
+                        )
+                    })
+                    .collect::<Vec<_>>()
             });
-            let ps = n as f64 / per_step;
-            // Both passes visit every ordered pair once.
-            let pairs = 2.0 * nbrs * n as f64 / per_step;
-            let scaling = base.map_or(1.0, |b: f64| b / per_step);
-            base.get_or_insert(per_step);
-            println!(
-            "{threads:>7} {per_step:>14.4} {ps:>16.3e} {pairs:>20.3e} {nbrs:>11.1} {scaling:>8.2}"
-        );
+            for (k, (per_step, nbrs, selections)) in rows.into_iter().enumerate() {
+                let ps = n as f64 / per_step;
+                // Both passes visit every ordered pair once.
+                let pairs = 2.0 * nbrs * n as f64 / per_step;
+                let scaling = base[k].map_or(1.0, |b: f64| b / per_step);
+                base[k].get_or_insert(per_step);
+                let (code, m) = &variants[k];
+                let (m, code) = (margin_name(m), code.ran(false, false));
+                println!(
+                    "{threads:>7} {per_step:>14.4} {ps:>16.3e} {pairs:>20.3e} {nbrs:>11.1} {scaling:>8.2} {selections:>10} {m:>8} {code:>9}"
+                );
+            }
         }
     }
 }

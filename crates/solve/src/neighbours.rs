@@ -33,6 +33,9 @@ pub struct Neighbours {
     /// Positions of the real particles at the last build, and the skin of that build.
     ref_pos: Vec<[f64; 3]>,
     skin: f64,
+    /// Counts the builds and body splits, so that a list drawn from these ([`crate::passes::Pairs`])
+    /// knows when they changed under it.
+    generation: u64,
     /// Coordinates for the grid's bulk box (reused between builds).
     scratch: Vec<f64>,
 }
@@ -183,6 +186,7 @@ impl Neighbours {
         let h_max = h.iter().fold(0.0f64, |a, &b| a.max(b));
         let grid = Grid::cover(pos, SUPPORT * h_max + skin, &mut self.scratch);
         self.skin = skin;
+        self.generation += 1;
         self.cross_count.clear();
         self.ref_pos.clear();
         self.ref_pos.extend_from_slice(&pos[..n_real]);
@@ -273,6 +277,7 @@ impl Neighbours {
     /// SPH passes then never see a pair across bodies, and body contact reads [`Self::across`].
     pub fn split_bodies(&mut self, body: &[u16]) {
         let (n, stride) = (self.count.len(), self.stride);
+        self.generation += 1;
         self.cross.resize(n * stride, 0);
         self.cross_count.clear();
         self.cross_count.resize(n, 0);
@@ -309,6 +314,16 @@ impl Neighbours {
             Some(&c) => &self.cross[i * self.stride..i * self.stride + c as usize],
             None => &[],
         }
+    }
+
+    /// The skin of the last build.
+    pub fn skin(&self) -> f64 {
+        self.skin
+    }
+
+    /// Changes with every build and body split: equal generations mean equal lists.
+    pub fn generation(&self) -> u64 {
+        self.generation
     }
 
     /// Slots per particle: no particle has more candidates.

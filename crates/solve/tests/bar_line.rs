@@ -80,7 +80,6 @@ struct Rated {
     line_l: Vec<[f64; 9]>,
     line_c: Vec<f64>,
     pairs: Pairs,
-    count: Vec<u32>,
 }
 
 fn rates(l: &Lattice) -> Rated {
@@ -101,13 +100,12 @@ fn rates(l: &Lattice) -> Rated {
     passes::rates(&nb, &e, out, None, false, true, &mut pairs, Code::Scalar);
     let axis = vec![[1.0, 0.0, 0.0]; m];
     let (mut line_l, mut line_c) = (vec![[0.0; 9]; m], vec![0.0; m]);
-    passes::line_rates(&pairs, &count, &e, &axis, &mut line_l, &mut line_c);
+    passes::line_rates(&pairs, &e, &axis, &mut line_l, &mut line_c);
     Rated {
         lgrad,
         line_l,
         line_c,
         pairs,
-        count,
     }
 }
 
@@ -169,7 +167,6 @@ fn the_bars_stress_term_is_conjugate_and_conserves_momentum() {
         line_l,
         line_c,
         pairs,
-        count,
     } = rates(&l);
     let m = l.pos.len();
     // Stresses: the concrete's varies in space, the bar's is axial.
@@ -199,7 +196,7 @@ fn the_bars_stress_term_is_conjugate_and_conserves_momentum() {
         beta: 0.0,
         artificial_stress: None,
     };
-    passes::accelerations(&pairs, &count, &e, fm, &mut acc, &mut visc, Code::fastest());
+    passes::accelerations(&pairs, &e, fm, &mut acc, &mut visc, Code::fastest());
     let (mut p, mut scale_p) = ([0.0; 3], 0.0f64);
     let (mut force_power, mut stress_power, mut scale_w) = (0.0, 0.0, 0.0f64);
     for i in 0..m {

@@ -104,7 +104,7 @@ fn accelerations(pos0: &[[f64; 3]], pos: &[[f64; 3]], bar: &[bool], gamma: f64) 
         corr: &mut corr,
     };
     passes::rates(&nb, &e, out, None, false, true, &mut pairs, Code::Scalar);
-    passes::bar_stretch(&pairs, &count, &e, &hg(&[]), &mut stretch);
+    passes::bar_stretch(&pairs, &e, &hg(&[]), &mut stretch);
     let sfac = vec![[0.0; 6]; m];
     let irho: Vec<f64> = b.rho.iter().map(|r| 1.0 / r).collect();
     let e = b.ext(&sfac, &irho);
@@ -114,8 +114,8 @@ fn accelerations(pos0: &[[f64; 3]], pos: &[[f64; 3]], bar: &[bool], gamma: f64) 
         beta: 0.0,
         artificial_stress: None,
     };
-    passes::accelerations(&pairs, &count, &e, fm, &mut acc, &mut visc, Code::fastest());
-    passes::bar_hourglass(&pairs, &count, &e, &hg(&stretch), &mut acc, &mut visc);
+    passes::accelerations(&pairs, &e, fm, &mut acc, &mut visc, Code::fastest());
+    passes::bar_hourglass(&pairs, &e, &hg(&stretch), &mut acc, &mut visc);
     acc
 }
 

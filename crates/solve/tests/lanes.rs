@@ -1,10 +1,11 @@
-//! The AVX2 neighbour passes (`passes::lanes`) give the scalar passes' results bit for bit: the
+//! The AVX2 neighbour passes (`passes::lanes`), in either build (16 or, with AVX-512VL, 32
+//! vector registers), give the scalar passes' results bit for bit: the
 //! K2000 beam at 25 mm (half model with its mirror ghosts, rebar with the average
 //! velocity and the bars' hourglass springs, DPPC concrete, impactor contact, erosion) stepped
 //! with either code, in each stress form, and with the artificial stress at its exponent 4 and at
 //! 3 (the lanes' `powf` path), has the same positions, velocities, stresses, densities and
-//! material history in every bit. On a CPU without AVX2 both runs are scalar and the test checks
-//! only determinism.
+//! material history in every bit. On a CPU without AVX2 (or AVX-512VL) those runs are scalar and
+//! the test checks only determinism.
 
 use rcsph_exchange::{ParticleSet, Scene};
 use rcsph_solve::passes::Code;
@@ -46,18 +47,21 @@ fn state_bits(set: &ParticleSet, code: Code, steps: u64) -> Vec<u64> {
     bits
 }
 
+/// Each lanes code against the scalar passes (a code the CPU lacks runs the scalar passes).
 fn same_bits(sets: &[&str], steps: u64) {
     let set = k2000(sets);
     let scalar = state_bits(&set, Code::Scalar, steps);
-    let lanes = state_bits(&set, Code::fastest(), steps);
-    assert_eq!(scalar.len(), lanes.len());
-    let differ = scalar.iter().zip(&lanes).filter(|(a, b)| a != b).count();
-    println!(
-        "{sets:?}: {} values after {steps} steps, {differ} differ ({:?} against Scalar)",
-        scalar.len(),
-        Code::fastest()
-    );
-    assert_eq!(differ, 0);
+    for code in [Code::Avx2, Code::Avx512Vl] {
+        let lanes = state_bits(&set, code, steps);
+        assert_eq!(scalar.len(), lanes.len());
+        let differ = scalar.iter().zip(&lanes).filter(|(a, b)| a != b).count();
+        println!(
+            "{sets:?}: {} values after {steps} steps, {differ} differ ({} against scalar)",
+            scalar.len(),
+            code.ran(false, false)
+        );
+        assert_eq!(differ, 0, "{code:?}");
+    }
 }
 
 #[test]

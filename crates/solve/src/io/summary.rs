@@ -21,9 +21,14 @@ pub struct Summary {
     /// Mean neighbours per particle over the run.
     pub mean_neighbours: f64,
     /// The neighbour passes' code that ran (`passes::Code::ran`, bit-identical results):
-    /// `scalar`, `avx2`, or `avx2 rates, scalar forces` with the bars' line strain.
+    /// `scalar`, `avx2` or `avx512vl`, or `avx2 rates, scalar forces` (`avx512vl rates, ...`)
+    /// with the bars' line strain.
     #[serde(default)]
     pub pass_code: String,
+    /// How many times this invocation selected the passes' pairs from the Verlet lists
+    /// (`passes::Pairs`: when the lists were rebuilt, or a particle moved half the pairs' margin).
+    #[serde(default)]
+    pub pair_selections: u64,
     pub peak_midspan_disp_m: f64,
     pub peak_midspan_time_s: f64,
     pub peak_impact_force_n: f64,

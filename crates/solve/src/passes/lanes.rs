@@ -13,11 +13,11 @@
 //! are the scalar passes' bit for bit (`crates/solve/tests/lanes.rs`); the
 //! scalar code stays the reference, the fallback without AVX2 and the corrected gradient's path.
 //!
-//! Pass 1 first filters each lane's Verlet candidates to the pairs inside the support, as the
-//! scalar pass does and into the same [`Pairs`] slots, then evaluates the dense list.
+//! Both passes run over the same [`Pairs`] as the scalar ones, pairs in the margin outside the
+//! support included (their terms are exact zeros, `super::pairs`).
 
-use super::{Ext, Pairs, Rates};
-use crate::equations::{dot, sub};
+use super::{Ext, ForceModel, Pairs, Rates};
+use crate::equations::dot;
 use rayon::prelude::*;
 use rcsph_exchange::Tag;
 use std::arch::x86_64::*;
@@ -31,6 +31,12 @@ const MIN_BLOCKS: usize = 16;
 /// Whether this CPU runs the code of this module.
 pub fn available() -> bool {
     is_x86_feature_detected!("avx2")
+}
+
+/// Whether this CPU also has AVX-512VL, whose 32 vector registers the wide build of the blocks
+/// uses (`blocks!`).
+pub fn wide_available() -> bool {
+    available() && is_x86_feature_detected!("avx512f") && is_x86_feature_detected!("avx512vl")
 }
 
 // Thin names for the intrinsics, so that the formulas below read like the scalar ones.
@@ -265,57 +271,44 @@ fn own(first: usize, m: usize) -> [usize; LANES] {
     std::array::from_fn(|l| if l < m { first + l } else { first })
 }
 
-/// Pass 1 (`super::rates_impl` without the gradient correction).
+/// Pass 1 (`super::rates_impl` without the gradient correction), in the wide build of the
+/// blocks where `wide`.
 pub fn rates<const XSPH: bool, const VOL: bool>(
-    nb: &crate::neighbours::Neighbours,
     e: &Ext,
     out: Rates,
     psi: f64,
     tags: &[Tag],
     pairs: &mut Pairs,
+    wide: bool,
 ) {
-    assert!(available());
+    assert!(if wide { wide_available() } else { available() });
+    let block = if wide {
+        avx512vl::rates_block::<VOL>
+    } else {
+        avx2::rates_block::<VOL>
+    };
     let stride = pairs.stride;
     out.drho
         .par_chunks_mut(LANES)
         .zip(out.lgrad.par_chunks_mut(LANES))
         .zip(out.xsph.par_chunks_mut(LANES))
         .zip(out.count.par_chunks_mut(LANES))
-        .zip(pairs.j.par_chunks_mut(LANES * stride))
-        .zip(pairs.f.par_chunks_mut(LANES * stride))
+        .zip(pairs.j.par_chunks(LANES * stride))
+        .zip(pairs.n.par_chunks(LANES))
         .enumerate()
         .with_min_len(MIN_BLOCKS)
-        .for_each(|(b, (((((drho, l), xs), count), pj), pf))| {
+        .for_each(|(b, (((((drho, l), xs), count), pj), pn))| {
             let first = b * LANES;
-            // Filter each lane's candidates to the pairs inside the support, in list order
-            // (the scalar pass keeps a pair unless `r2 >= support^2`, so NaN stays in).
             let m = drho.len();
-            let mut n = [0usize; LANES];
-            for lane in 0..m {
-                let i = first + lane;
-                let (pi, hi) = (e.pos[i], e.h[i]);
-                let slots = &mut pj[lane * stride..(lane + 1) * stride];
-                let mut k = 0;
-                for &j in nb.of(i) {
-                    let x = sub(&pi, &e.pos[j as usize]);
-                    let r2 = dot(&x, &x);
-                    let support = hi + e.h[j as usize];
-                    slots[k] = j;
-                    #[allow(clippy::neg_cmp_op_on_partial_ord)]
-                    let inside = !(r2 >= support * support);
-                    k += inside as usize;
-                }
-                n[lane] = k;
-                count[lane] = k as u32;
-            }
+            let n: [usize; LANES] = std::array::from_fn(|l| if l < m { pn[l] as usize } else { 0 });
             let smooth: [bool; LANES] =
                 std::array::from_fn(|l| XSPH && l < m && tags[first + l].is_rebar());
-            // SAFETY: `available()` was checked above.
-            let sums = unsafe {
-                rates_block::<VOL>(e, first, m, &n, pj, pf, stride, smooth.iter().any(|&s| s))
-            };
+            // SAFETY: the block's CPU features were checked above.
+            let (sums, inside) =
+                unsafe { block(e, first, m, &n, pj, stride, smooth.iter().any(|&s| s)) };
             for lane in 0..m {
                 let i = first + lane;
+                count[lane] = inside[lane] as u32;
                 let [d, lg @ .., s0, s1, s2] = sums[lane];
                 if VOL {
                     drho[lane] = e.rho[i] * d;
@@ -334,62 +327,136 @@ pub fn rates<const XSPH: bool, const VOL: bool>(
         });
 }
 
-/// Pass 1's sums of one block, per lane `[drho sum, L (9), average-velocity sum (3)]`, and the
-/// kernel-gradient factors of its pairs into `pf`.
-#[target_feature(enable = "avx2")]
-#[allow(clippy::too_many_arguments)]
-unsafe fn rates_block<const VOL: bool>(
-    e: &Ext,
-    first: usize,
-    m: usize,
-    n: &[usize; LANES],
-    pj: &[u32],
-    pf: &mut [f64],
-    stride: usize,
-    smooth: bool,
-) -> [[f64; 13]; LANES] {
-    let me = own(first, m);
-    let pi = each!(3, k => gather(e.pos, &me, k));
-    let vi = each!(3, k => gather(e.vel, &me, k));
-    let hi = gather1(e.h, &me);
-    let inv_hi = div(splat(1.0), hi);
-    let mut acc = [splat(0.0); 13];
-    // Every lane is active below the shortest list (a short last block has none such).
-    let full = if m == LANES {
-        n.iter().copied().min().unwrap_or(0)
-    } else {
-        0
-    };
-    let longest = n.iter().copied().max().unwrap_or(0);
-    let all = splat(f64::from_bits(u64::MAX));
-    // Below `full`, no lane test and no bounds test per lane: `k < n[l] <= stride`.
-    for k in 0..full {
-        let j: [usize; LANES] = std::array::from_fn(|l| *pj.get_unchecked(l * stride + k) as usize);
-        let f = rates_pair::<VOL, false>(e, &pi, &vi, [hi, inv_hi], &j, all, smooth, &mut acc);
-        let f = to_array(f);
-        for l in 0..LANES {
-            *pf.get_unchecked_mut(l * stride + k) = f[l];
-        }
-    }
-    for k in full..longest {
-        let mask = active(n, k);
-        let j: [usize; LANES] = std::array::from_fn(|l| {
-            if k < n[l] {
-                pj[l * stride + k] as usize
+/// The block functions of both passes, compiled for a set of CPU features into a module of
+/// their own: `avx2`, and `avx2` with AVX-512VL, whose 32 vector registers (against 16) the same
+/// 256-bit code uses to keep pass 1's thirteen sums and a block's own data in registers rather
+/// than on the stack. The operations, and so the results, are the same bit for bit
+/// (`crates/solve/tests/lanes.rs` checks both against the scalar passes); the helpers they call
+/// are inlined into each and compiled with its features.
+macro_rules! blocks {
+    ($module:ident, $feat:literal) => {
+        mod $module {
+            use super::*;
+
+        /// Pass 1's sums of one block, per lane `[drho sum, L (9), average-velocity sum (3)]`, and per
+        /// lane the number of its pairs inside their support.
+        #[target_feature(enable = $feat)]
+        #[allow(clippy::too_many_arguments)]
+        pub(super) unsafe fn rates_block<const VOL: bool>(
+            e: &Ext,
+            first: usize,
+            m: usize,
+            n: &[usize; LANES],
+            pj: &[u32],
+            stride: usize,
+            smooth: bool,
+        ) -> ([[f64; 13]; LANES], [i64; LANES]) {
+            let me = own(first, m);
+            let pi = each!(3, k => gather(e.pos, &me, k));
+            let vi = each!(3, k => gather(e.vel, &me, k));
+            let hi = gather1(e.h, &me);
+            let inv_hi = div(splat(1.0), hi);
+            let mut acc = [splat(0.0); 13];
+            // Per lane minus the number of pairs inside (a set mask is -1 as an integer).
+            let mut inside = _mm256_setzero_si256();
+            // Every lane is active below the shortest list (a short last block has none such).
+            let full = if m == LANES {
+                n.iter().copied().min().unwrap_or(0)
             } else {
-                me[l]
+                0
+            };
+            let longest = n.iter().copied().max().unwrap_or(0);
+            let all = splat(f64::from_bits(u64::MAX));
+            // Below `full`, no lane test and no bounds test per lane: `k < n[l] <= stride`.
+            for k in 0..full {
+                let j: [usize; LANES] = std::array::from_fn(|l| *pj.get_unchecked(l * stride + k) as usize);
+                let kept = rates_pair::<VOL, false>(e, &pi, &vi, [hi, inv_hi], &j, all, smooth, &mut acc);
+                inside = _mm256_add_epi64(inside, _mm256_castpd_si256(kept));
             }
-        });
-        let f = rates_pair::<VOL, true>(e, &pi, &vi, [hi, inv_hi], &j, mask, smooth, &mut acc);
-        let f = to_array(f);
-        for l in 0..m {
-            if k < n[l] {
-                pf[l * stride + k] = f[l];
+            for k in full..longest {
+                let mask = active(n, k);
+                let j: [usize; LANES] = std::array::from_fn(|l| {
+                    if k < n[l] {
+                        pj[l * stride + k] as usize
+                    } else {
+                        me[l]
+                    }
+                });
+                let kept = rates_pair::<VOL, true>(e, &pi, &vi, [hi, inv_hi], &j, mask, smooth, &mut acc);
+                inside = _mm256_add_epi64(inside, _mm256_castpd_si256(_mm256_and_pd(mask, kept)));
             }
+            let mut minus = [0i64; LANES];
+            _mm256_storeu_si256(minus.as_mut_ptr() as *mut __m256i, inside);
+            (transpose(&acc), minus.map(|c| -c))
         }
-    }
-    transpose(&acc)
+
+        /// Pass 2's sums of one block, per lane `[acceleration (3), viscous power sum, artificial-stress
+        /// acceleration (3)]`.
+        #[target_feature(enable = $feat)]
+        #[allow(clippy::too_many_arguments)]
+        pub(super) unsafe fn acc_block<const AS: bool, const VOL: bool>(
+            pairs: &Pairs,
+            stride: usize,
+            e: &Ext,
+            m: ForceModel,
+            w_dx: f64,
+            n_exp: f64,
+            first: usize,
+            lanes: usize,
+            n: &[usize; LANES],
+        ) -> [[f64; 7]; LANES] {
+            let me = own(first, lanes);
+            let o = Own {
+                pos: each!(3, k => gather(e.pos, &me, k)),
+                vel: each!(3, k => gather(e.vel, &me, k)),
+                h: gather1(e.h, &me),
+                inv_h: div(splat(1.0), gather1(e.h, &me)),
+                sfac: each!(6, k => gather(e.sfac, &me, k)),
+                c: gather1(e.c, &me),
+                rho: gather1(e.rho, &me),
+                irho: if VOL {
+                    gather1(e.irho, &me)
+                } else {
+                    splat(1.0)
+                },
+                rs: if AS {
+                    each!(6, k => gather(e.rs, &me, k))
+                } else {
+                    [splat(0.0); 6]
+                },
+            };
+            let mut acc = [splat(0.0); 7];
+            let full = if lanes == LANES {
+                n.iter().copied().min().unwrap_or(0)
+            } else {
+                0
+            };
+            let longest = n.iter().copied().max().unwrap_or(0);
+            let all = splat(f64::from_bits(u64::MAX));
+            let base: [usize; LANES] = std::array::from_fn(|l| (first + l) * stride);
+            // SAFETY (both loops): particle i has `n[i] <= stride` pairs from `i * stride`.
+            for k in 0..full {
+                let j: [usize; LANES] =
+                    std::array::from_fn(|l| *pairs.j.get_unchecked(base[l] + k) as usize);
+                acc_pair::<AS, VOL, false>(e, &o, &m, w_dx, n_exp, &j, all, &mut acc);
+            }
+            for k in full..longest {
+                let mask = active(n, k);
+                let mut j = me;
+                for l in 0..LANES {
+                    if k < n[l] {
+                        j[l] = *pairs.j.get_unchecked(base[l] + k) as usize;
+                    }
+                }
+                acc_pair::<AS, VOL, true>(e, &o, &m, w_dx, n_exp, &j, mask, &mut acc);
+            }
+            transpose(&acc)
+        }
+        }
+    };
 }
+blocks!(avx2, "avx2");
+blocks!(avx512vl, "avx2,avx512f,avx512vl");
 
 /// Per lane, the sums of `acc` in order.
 #[inline]
@@ -405,7 +472,9 @@ unsafe fn transpose<const Q: usize>(acc: &[F; Q]) -> [[f64; Q]; LANES] {
     out
 }
 
-/// One pair per lane of pass 1: adds to `acc` and returns the gradient factor `f`.
+/// One pair per lane of pass 1: adds to `acc` and returns the lanes whose pair is inside its
+/// support (`!(r2 >= support^2)`, as the scalar pass: a distance
+/// that is not a number counts as inside).
 #[inline]
 #[target_feature(enable = "avx2")]
 #[allow(clippy::too_many_arguments)]
@@ -424,7 +493,9 @@ unsafe fn rates_pair<const VOL: bool, const MASKED: bool>(
     let r2 = dot3(&x, &x);
     let hj = gather1(e.h, j);
     let r = _mm256_sqrt_pd(r2);
-    let h_ab = mul(splat(0.5), add(hi, hj));
+    let support = add(hi, hj);
+    let kept = _mm256_cmp_pd::<_CMP_NGE_UQ>(r2, mul(support, support));
+    let h_ab = mul(splat(0.5), support);
     let inv_h = inv_h_ab(hi, inv_hi, hj, h_ab);
     let f = grad_factor(r, inv_h);
     let grad = each!(3, k => mul(f, x[k]));
@@ -447,23 +518,28 @@ unsafe fn rates_pair<const VOL: bool, const MASKED: bool>(
             accumulate::<MASKED>(&mut acc[10 + k], mul(fw, v[k]), mask);
         }
     }
-    f
+    kept
 }
 
-/// Pass 2 (`super::acc_impl` without the gradient correction). `n_exp` is the artificial
-/// stress's exponent, `w_dx` its `W(dx)`.
+/// Pass 2 (`super::acc_impl` without the gradient correction), in the wide build of the blocks
+/// where `wide`. `n_exp` is the artificial stress's exponent, `w_dx` its `W(dx)`.
 #[allow(clippy::too_many_arguments)]
 pub fn accelerations<const AS: bool, const VOL: bool>(
     pairs: &Pairs,
-    count: &[u32],
     e: &Ext,
-    m: super::ForceModel,
+    m: ForceModel,
     w_dx: f64,
     n_exp: f64,
     acc: &mut [[f64; 3]],
     visc: &mut [[f64; 2]],
+    wide: bool,
 ) {
-    assert!(available());
+    assert!(if wide { wide_available() } else { available() });
+    let block = if wide {
+        avx512vl::acc_block::<AS, VOL>
+    } else {
+        avx2::acc_block::<AS, VOL>
+    };
     let stride = pairs.stride;
     acc.par_chunks_mut(LANES)
         .zip(visc.par_chunks_mut(LANES))
@@ -474,14 +550,13 @@ pub fn accelerations<const AS: bool, const VOL: bool>(
             let lanes = a_out.len();
             let n: [usize; LANES] = std::array::from_fn(|l| {
                 if l < lanes {
-                    count[first + l] as usize
+                    pairs.n[first + l] as usize
                 } else {
                     0
                 }
             });
-            // SAFETY: `available()` was checked above.
-            let sums =
-                unsafe { acc_block::<AS, VOL>(pairs, stride, e, m, w_dx, n_exp, first, lanes, &n) };
+            // SAFETY: the block's CPU features were checked above.
+            let sums = unsafe { block(pairs, stride, e, m, w_dx, n_exp, first, lanes, &n) };
             for l in 0..lanes {
                 let i = first + l;
                 let [a0, a1, a2, power, r0, r1, r2] = sums[l];
@@ -509,78 +584,6 @@ struct Own {
     rs: [F; 6],
 }
 
-/// Pass 2's sums of one block, per lane `[acceleration (3), viscous power sum, artificial-stress
-/// acceleration (3)]`.
-#[target_feature(enable = "avx2")]
-#[allow(clippy::too_many_arguments)]
-unsafe fn acc_block<const AS: bool, const VOL: bool>(
-    pairs: &Pairs,
-    stride: usize,
-    e: &Ext,
-    m: super::ForceModel,
-    w_dx: f64,
-    n_exp: f64,
-    first: usize,
-    lanes: usize,
-    n: &[usize; LANES],
-) -> [[f64; 7]; LANES] {
-    let me = own(first, lanes);
-    let o = Own {
-        pos: each!(3, k => gather(e.pos, &me, k)),
-        vel: each!(3, k => gather(e.vel, &me, k)),
-        h: gather1(e.h, &me),
-        inv_h: div(splat(1.0), gather1(e.h, &me)),
-        sfac: each!(6, k => gather(e.sfac, &me, k)),
-        c: gather1(e.c, &me),
-        rho: gather1(e.rho, &me),
-        irho: if VOL {
-            gather1(e.irho, &me)
-        } else {
-            splat(1.0)
-        },
-        rs: if AS {
-            each!(6, k => gather(e.rs, &me, k))
-        } else {
-            [splat(0.0); 6]
-        },
-    };
-    let mut acc = [splat(0.0); 7];
-    let full = if lanes == LANES {
-        n.iter().copied().min().unwrap_or(0)
-    } else {
-        0
-    };
-    let longest = n.iter().copied().max().unwrap_or(0);
-    let all = splat(f64::from_bits(u64::MAX));
-    let base: [usize; LANES] = std::array::from_fn(|l| (first + l) * stride);
-    // SAFETY (both loops): pass 1 wrote `count[i] <= stride` pairs from `i * stride`.
-    for k in 0..full {
-        let j: [usize; LANES] =
-            std::array::from_fn(|l| *pairs.j.get_unchecked(base[l] + k) as usize);
-        let f = _mm256_set_pd(
-            *pairs.f.get_unchecked(base[3] + k),
-            *pairs.f.get_unchecked(base[2] + k),
-            *pairs.f.get_unchecked(base[1] + k),
-            *pairs.f.get_unchecked(base[0] + k),
-        );
-        acc_pair::<AS, VOL, false>(e, &o, &m, w_dx, n_exp, &j, f, all, &mut acc);
-    }
-    for k in full..longest {
-        let mask = active(n, k);
-        let mut j = me;
-        let mut f = [0.0; LANES];
-        for l in 0..LANES {
-            if k < n[l] {
-                j[l] = *pairs.j.get_unchecked(base[l] + k) as usize;
-                f[l] = *pairs.f.get_unchecked(base[l] + k);
-            }
-        }
-        let f = from_array(f);
-        acc_pair::<AS, VOL, true>(e, &o, &m, w_dx, n_exp, &j, f, mask, &mut acc);
-    }
-    transpose(&acc)
-}
-
 /// One pair per lane of pass 2, added to `acc`.
 #[inline]
 #[target_feature(enable = "avx2")]
@@ -588,11 +591,10 @@ unsafe fn acc_block<const AS: bool, const VOL: bool>(
 unsafe fn acc_pair<const AS: bool, const VOL: bool, const MASKED: bool>(
     e: &Ext,
     o: &Own,
-    m: &super::ForceModel,
+    m: &ForceModel,
     w_dx: f64,
     n_exp: f64,
     j: &[usize; LANES],
-    f: F,
     mask: F,
     acc: &mut [F; 7],
 ) {
@@ -601,11 +603,16 @@ unsafe fn acc_pair<const AS: bool, const VOL: bool, const MASKED: bool>(
     let r2 = dot3(&x, &x);
     let hj = gather1(e.h, j);
     let h_ab = mul(splat(0.5), add(o.h, hj));
+    // The kernel gradient again, as pass 1 evaluated it from the same positions and smoothing
+    // lengths (the same bits): cheaper than storing it there and reading it back here.
+    let r = _mm256_sqrt_pd(r2);
+    let inv_h = inv_h_ab(o.h, o.inv_h, hj, h_ab);
+    let f = grad_factor(r, inv_h);
     let grad = each!(3, k => mul(f, x[k]));
     let mj = gather1(e.mass, j);
-    let mut r = [splat(0.0); 6];
+    let mut r_ab = [splat(0.0); 6];
     if AS {
-        let w = kernel_w(_mm256_sqrt_pd(r2), inv_h_ab(o.h, o.inv_h, hj, h_ab));
+        let w = kernel_w(r, inv_h);
         let ratio = div(w, splat(w_dx));
         let fac = if n_exp == 4.0 {
             let f2 = mul(ratio, ratio);
@@ -615,9 +622,9 @@ unsafe fn acc_pair<const AS: bool, const VOL: bool, const MASKED: bool>(
         };
         let rj = rows(e.rs, j);
         for k in 0..6 {
-            r[k] = mul(fac, add(o.rs[k], rj[k]));
+            r_ab[k] = mul(fac, add(o.rs[k], rj[k]));
         }
-        let dr = acceleration(mj, &r, splat(0.0), &grad);
+        let dr = acceleration(mj, &r_ab, splat(0.0), &grad);
         for k in 0..3 {
             accumulate::<MASKED>(&mut acc[4 + k], dr[k], mask);
         }
@@ -648,7 +655,7 @@ unsafe fn acc_pair<const AS: bool, const VOL: bool, const MASKED: bool>(
             add(o.sfac[k], sj)
         };
         if AS {
-            s[k] = add(s[k], r[k]);
+            s[k] = add(s[k], r_ab[k]);
         }
     }
     let da = acceleration(mj, &s, p, &grad);

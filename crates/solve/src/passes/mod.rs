@@ -3,11 +3,12 @@
 //! the result does not depend on the thread count.
 //!
 //! Pass 1 (rates) gives the density rate, the velocity gradient and the average-velocity
-//! correction; pass 2 (accelerations) the stress, viscosity and artificial-stress forces. Pass 1
-//! skips the candidates of the Verlet lists that lie outside the pair support `h_a + h_b` and
-//! keeps the pairs inside it, with their kernel-gradient factors, in [`Pairs`]; pass 2 runs at the
-//! same positions and smoothing lengths and reads them back instead of filtering and evaluating
-//! the kernel again (docs/performance.md). `volume` picks the volume form of the stress term with
+//! correction; pass 2 (accelerations) the stress, viscosity and artificial-stress forces. Both
+//! run over [`Pairs`]: the Verlet candidates within the pair support `h_a + h_b` plus a thin
+//! margin, whose pairs outside the support add exact zeros (`pairs`). Pass 2 runs at the same
+//! positions and smoothing lengths as pass 1 and evaluates each pair's kernel gradient again,
+//! to the same bits, which costs less than storing it in pass 1 and reading it back
+//! (docs/performance.md). `volume` picks the volume form of the stress term with
 //! its conjugate velocity gradient and continuity equation (`numerics.stress_form`, docs/model.md
 //! 20) over METHOD.md's density form. With `numerics.kernel_correction` pass 1 also sums the
 //! moment matrix and corrects the velocity gradient, and pass 2 takes the stresses through the
@@ -20,6 +21,9 @@
 
 #[cfg(target_arch = "x86_64")]
 mod lanes;
+mod pairs;
+
+pub use pairs::Pairs;
 
 use crate::equations::{
     artificial_stress, average_velocity, bar_line, continuity, dot, hourglass, kernel_correction,
@@ -31,17 +35,24 @@ use rayon::prelude::*;
 use rcsph_exchange::tensor::Sym6;
 use rcsph_exchange::Tag;
 
-/// Which code evaluates the passes. Both give the same results bit for bit; `Avx2` runs where
-/// the CPU has AVX2 (else, and with the corrected gradient, the scalar code runs).
+/// Which code evaluates the passes. All give the same results bit for bit. `Avx2` runs where the
+/// CPU has AVX2, `Avx512Vl` (the same four lanes with 32 vector registers) where it also has
+/// AVX-512VL; where the CPU lacks what is asked for, and with the corrected gradient, the scalar
+/// code runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Code {
     Scalar,
     Avx2,
+    Avx512Vl,
 }
 
 impl Code {
     /// The fastest code this CPU runs.
     pub fn fastest() -> Code {
+        #[cfg(target_arch = "x86_64")]
+        if lanes::wide_available() {
+            return Code::Avx512Vl;
+        }
         #[cfg(target_arch = "x86_64")]
         if lanes::available() {
             return Code::Avx2;
@@ -50,14 +61,18 @@ impl Code {
     }
 
     /// The code that runs the two neighbour passes when this one is asked for (its name in
-    /// `summary.json`): `avx2` where asked for and available; the corrected gradient makes both
-    /// passes scalar, the bars' own line strain (`model.bar_strain = "line"`) the force pass.
+    /// `summary.json`): `avx2` or `avx512vl` where asked for and available; the corrected gradient
+    /// makes both passes scalar, the bars' own line strain (`model.bar_strain = "line"`) the
+    /// force pass.
     pub fn ran(self, corrected: bool, bar_lines: bool) -> &'static str {
+        let wide = self.wide();
         match (
             self.rates_in_lanes(corrected),
             self.forces_in_lanes(corrected, bar_lines),
         ) {
+            (true, true) if wide => "avx512vl",
             (true, true) => "avx2",
+            (true, false) if wide => "avx512vl rates, scalar forces",
             (true, false) => "avx2 rates, scalar forces",
             _ => "scalar",
         }
@@ -77,10 +92,17 @@ impl Code {
     /// Whether the lanes run: asked for and available.
     fn lanes(self) -> bool {
         #[cfg(target_arch = "x86_64")]
-        if self == Code::Avx2 {
-            return lanes::available();
+        match self {
+            Code::Avx2 => return lanes::available(),
+            Code::Avx512Vl => return lanes::wide_available(),
+            Code::Scalar => {}
         }
         false
+    }
+
+    /// Whether the lanes run in their wide build (`Avx512Vl`, available).
+    fn wide(self) -> bool {
+        self == Code::Avx512Vl && self.lanes()
     }
 }
 
@@ -162,12 +184,10 @@ impl Hourglass<'_> {
     fn bar_pairs<'s>(
         &'s self,
         pairs: &'s Pairs,
-        count: &[u32],
         a: usize,
     ) -> impl Iterator<Item = (usize, [f64; 3])> + 's {
         let g = self.group[a];
-        let slots = a * pairs.stride..a * pairs.stride + count[a] as usize;
-        pairs.j[slots].iter().filter_map(move |&b| {
+        pairs.j[pairs.slots(a)].iter().filter_map(move |&b| {
             let b = b as usize;
             if g == 0 || self.group[b] != g {
                 return None;
@@ -193,25 +213,7 @@ pub struct Rates<'a> {
 
 const MIN_LEN: usize = 64;
 
-/// The pairs of pass 1 inside their support, in list order, for pass 2 of the same step: for
-/// particle i, slots `i * stride .. i * stride + count[i]` hold the neighbour and the factor `f`
-/// of `grad_i W_ij = f x_ij`. Buffers grow with the Verlet stride and are reused every step.
-#[derive(Debug, Default)]
-pub struct Pairs {
-    stride: usize,
-    j: Vec<u32>,
-    f: Vec<f64>,
-}
-
-impl Pairs {
-    fn prepare(&mut self, n: usize, stride: usize) {
-        self.stride = stride.max(1);
-        self.j.resize(n * self.stride, 0);
-        self.f.resize(n * self.stride, 0.0);
-    }
-}
-
-/// Kernel of a pair inside its support (pass 1).
+/// Kernel of a pair (pass 1).
 struct Pair {
     /// `x_ab = x_a - x_b`.
     x: [f64; 3],
@@ -219,36 +221,38 @@ struct Pair {
     w: f64,
     /// `grad_a W_ab`.
     grad: [f64; 3],
-    /// `grad_a W_ab = f x_ab`.
-    f: f64,
+    /// Whether b lies inside the support `h_a + h_b` (else `w` and `grad` are zero; a
+    /// distance that is not a number counts as inside).
+    inside: bool,
 }
 
-/// The pair of particle a (at `pa`, smoothing length `ha`) with candidate b, or None when b lies
-/// outside the support `h_a + h_b`. `with_w` also evaluates the kernel value.
+/// The pair of particle a (at `pa`, smoothing length `ha`) with b, one of its [`Pairs`].
+/// `with_w` also evaluates the kernel value.
 #[inline(always)]
-fn pair(e: &Ext, pa: &[f64; 3], ha: f64, b: usize, with_w: bool) -> Option<Pair> {
+fn pair(e: &Ext, pa: &[f64; 3], ha: f64, b: usize, with_w: bool) -> Pair {
     let x = sub(pa, &e.pos[b]);
     let r2 = dot(&x, &x);
     let support = ha + e.h[b];
-    if r2 >= support * support {
-        return None;
-    }
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
+    let inside = !(r2 >= support * support);
     let r = r2.sqrt();
     let h_ab = 0.5 * support;
-    // Pass 2 reads `f` back from `Pairs`, so both passes see the same gradient of a pair.
+    // Pass 2 and the bars' rates take the gradient from `grad_factor` too, so every sum sees
+    // the same gradient of a pair.
     let f = kernel::grad_factor(r, h_ab);
     let w = if with_w { kernel::w(r, h_ab) } else { 0.0 };
-    Some(Pair {
+    Pair {
         x,
         w,
         grad: [f * x[0], f * x[1], f * x[2]],
-        f,
-    })
+        inside,
+    }
 }
 
-/// Pass 1. `xsph = Some((psi, tags))` switches the average velocity on for rebar particles;
-/// `correct` the corrected gradient. The pairs inside the support go to `pairs` (their number to
-/// `out.count`) for pass 2.
+/// Pass 1 over `pairs`, selected first from `nb`'s candidates where they may miss a pair.
+/// `xsph = Some((psi, tags))` switches the average velocity on for rebar particles; `correct`
+/// the corrected gradient. The number of each particle's neighbours inside its support goes to
+/// `out.count`.
 #[allow(clippy::too_many_arguments)]
 pub fn rates(
     nb: &Neighbours,
@@ -260,43 +264,41 @@ pub fn rates(
     pairs: &mut Pairs,
     code: Code,
 ) {
-    pairs.prepare(out.count.len(), nb.stride());
+    pairs.refresh(nb, e.pos, e.h, out.count.len());
     let (psi, tags) = xsph.unwrap_or((0.0, &[]));
     #[cfg(target_arch = "x86_64")]
     if code.rates_in_lanes(correct) {
         const_dispatch2!(
             (xsph.is_some(), volume),
-            lanes::rates(nb, e, out, psi, tags, pairs)
+            lanes::rates(e, out, psi, tags, pairs, code.wide())
         );
         return;
     }
     let _ = code;
     const_dispatch!(
         (xsph.is_some(), correct, volume),
-        rates_impl(nb, e, out, psi, tags, pairs)
+        rates_impl(e, out, psi, tags, pairs)
     );
 }
 
 fn rates_impl<const XSPH: bool, const CORR: bool, const VOL: bool>(
-    nb: &Neighbours,
     e: &Ext,
     out: Rates,
     psi: f64,
     tags: &[Tag],
     pairs: &mut Pairs,
 ) {
-    let stride = pairs.stride;
     out.drho
         .par_iter_mut()
         .zip(out.lgrad.par_iter_mut())
         .zip(out.xsph.par_iter_mut())
         .zip(out.count.par_iter_mut())
-        .zip(pairs.j.par_chunks_mut(stride))
-        .zip(pairs.f.par_chunks_mut(stride))
+        .zip(pairs.j.par_chunks(pairs.stride))
+        .zip(pairs.n.par_iter())
         .zip(out.corr.par_iter_mut())
         .enumerate()
         .with_min_len(MIN_LEN)
-        .for_each(|(i, ((((((drho, l), xs), count), pj), pf), b))| {
+        .for_each(|(i, ((((((drho, l), xs), count), pj), &n), b))| {
             let (pi, vi, hi) = (e.pos[i], e.vel[i], e.h[i]);
             let smooth = XSPH && tags[i].is_rebar();
             let mut d = 0.0;
@@ -304,14 +306,10 @@ fn rates_impl<const XSPH: bool, const CORR: bool, const VOL: bool>(
             let mut mm = [0.0; 9];
             let mut s = [0.0; 3];
             let mut k = 0u32;
-            for &j in nb.of(i) {
+            for &j in &pj[..n as usize] {
                 let j = j as usize;
-                let Some(Pair { x, w, grad, f }) = pair(e, &pi, hi, j, smooth) else {
-                    continue;
-                };
-                pj[k as usize] = j as u32;
-                pf[k as usize] = f;
-                k += 1;
+                let Pair { x, w, grad, inside } = pair(e, &pi, hi, j, smooth);
+                k += inside as u32;
                 let v = sub(&vi, &e.vel[j]);
                 let vol = e.vol[j];
                 // The work conjugates of the momentum equation's stress term: weight V_b in the
@@ -358,14 +356,7 @@ fn rates_impl<const XSPH: bool, const CORR: bool, const VOL: bool>(
 /// over its own bar's neighbours times the axial correction `c` along its initial `axis`
 /// (`equations::bar_line`), into `l` and `c`; zero for the others. In the volume form only
 /// (`Scene` validation), so the weight is `V_b`.
-pub fn line_rates(
-    pairs: &Pairs,
-    count: &[u32],
-    e: &Ext,
-    axis: &[[f64; 3]],
-    l: &mut [[f64; 9]],
-    c: &mut [f64],
-) {
+pub fn line_rates(pairs: &Pairs, e: &Ext, axis: &[[f64; 3]], l: &mut [[f64; 9]], c: &mut [f64]) {
     l.par_iter_mut()
         .zip(c.par_iter_mut())
         .enumerate()
@@ -380,13 +371,13 @@ pub fn line_rates(
             let (pi, vi) = (e.pos[i], e.vel[i]);
             let mut lg = [0.0; 9];
             let mut mm = [0.0; 9];
-            let slots = i * pairs.stride..i * pairs.stride + count[i] as usize;
-            for (&j, &f) in pairs.j[slots.clone()].iter().zip(&pairs.f[slots]) {
+            for &j in &pairs.j[pairs.slots(i)] {
                 let j = j as usize;
                 if e.group[j] != g {
                     continue;
                 }
                 let x = sub(&pi, &e.pos[j]);
+                let f = kernel::grad_factor(dot(&x, &x).sqrt(), 0.5 * (e.h[i] + e.h[j]));
                 let grad = [f * x[0], f * x[1], f * x[2]];
                 let vol = e.vol[j];
                 velocity_gradient::accumulate(&mut lg, vol, &sub(&vi, &e.vel[j]), &grad);
@@ -399,7 +390,7 @@ pub fn line_rates(
 
 /// The stretch `lambda` of each real bar particle along its bar, from pass 1's pairs
 /// (`equations::hourglass`); 1 for the others.
-pub fn bar_stretch(pairs: &Pairs, count: &[u32], e: &Ext, hg: &Hourglass, out: &mut [f64]) {
+pub fn bar_stretch(pairs: &Pairs, e: &Ext, hg: &Hourglass, out: &mut [f64]) {
     out.par_iter_mut()
         .enumerate()
         .with_min_len(MIN_LEN)
@@ -409,7 +400,7 @@ pub fn bar_stretch(pairs: &Pairs, count: &[u32], e: &Ext, hg: &Hourglass, out: &
                 return;
             }
             let (mut num, mut den) = (0.0, 0.0);
-            for (j, x0) in hg.bar_pairs(pairs, count, i) {
+            for (j, x0) in hg.bar_pairs(pairs, i) {
                 let x = sub(&e.pos[i], &e.pos[j]);
                 let r = dot(&x, &x).sqrt();
                 let w = kernel::w(r, 0.5 * (e.h[i] + e.h[j]));
@@ -426,7 +417,6 @@ pub fn bar_stretch(pairs: &Pairs, count: &[u32], e: &Ext, hg: &Hourglass, out: &
 /// springs store energy as that stress does). `e` is pass 2's, `hg.stretch` [`bar_stretch`]'s.
 pub fn bar_hourglass(
     pairs: &Pairs,
-    count: &[u32],
     e: &Ext,
     hg: &Hourglass,
     acc: &mut [[f64; 3]],
@@ -442,7 +432,7 @@ pub fn bar_hourglass(
             }
             let (pi, rhoi, ci) = (e.pos[i], e.rho[i], e.c[i]);
             let mut a = [0.0; 3];
-            for (j, x0) in hg.bar_pairs(pairs, count, i) {
+            for (j, x0) in hg.bar_pairs(pairs, i) {
                 let x = sub(&pi, &e.pos[j]);
                 let r = dot(&x, &x).sqrt();
                 let m_ab = 0.5 * (rhoi * ci * ci + e.rho[j] * e.c[j] * e.c[j]);
@@ -480,10 +470,9 @@ pub struct ForceModel {
 /// Pass 2: SPH acceleration of each real particle, and its powers `[viscous, artificial]`: its
 /// share `sum_b m_a m_b Pi v_ab.grad / 2` of the viscous dissipation rate, and the power
 /// `m_a v_a . a_R` of the artificial-stress force on it (zero when that is off).
-/// `pairs` and `count` are pass 1's of the same step.
+/// `pairs` are pass 1's of the same step.
 pub fn accelerations(
     pairs: &Pairs,
-    count: &[u32],
     e: &Ext,
     m: ForceModel,
     acc: &mut [[f64; 3]],
@@ -497,21 +486,20 @@ pub fn accelerations(
     if code.forces_in_lanes(corr, !e.group.is_empty()) {
         const_dispatch2!(
             (m.artificial_stress.is_some(), volume),
-            lanes::accelerations(pairs, count, e, m, w_dx, n, acc, visc)
+            lanes::accelerations(pairs, e, m, w_dx, n, acc, visc, code.wide())
         );
         return;
     }
     let _ = code;
     const_dispatch!(
         (m.artificial_stress.is_some(), corr, volume),
-        acc_impl(pairs, count, e, m, w_dx, n, acc, visc)
+        acc_impl(pairs, e, m, w_dx, n, acc, visc)
     );
 }
 
 #[allow(clippy::too_many_arguments)]
 fn acc_impl<const AS: bool, const CORR: bool, const VOL: bool>(
     pairs: &Pairs,
-    count: &[u32],
     e: &Ext,
     m: ForceModel,
     w_dx: f64,
@@ -530,12 +518,13 @@ fn acc_impl<const AS: bool, const CORR: bool, const VOL: bool>(
             let mut a = [0.0; 3];
             let mut a_r = [0.0; 3];
             let mut power = 0.0;
-            let slots = i * pairs.stride..i * pairs.stride + count[i] as usize;
-            for (&j, &f) in pairs.j[slots.clone()].iter().zip(&pairs.f[slots]) {
+            for &j in &pairs.j[pairs.slots(i)] {
                 let j = j as usize;
                 let x = sub(&pi, &e.pos[j]);
                 let r2 = dot(&x, &x);
                 let h_ab = 0.5 * (hi + e.h[j]);
+                // Pass 1's gradient of the pair, from the same positions and lengths.
+                let f = kernel::grad_factor(r2.sqrt(), h_ab);
                 let grad = [f * x[0], f * x[1], f * x[2]];
                 let w = if AS { kernel::w(r2.sqrt(), h_ab) } else { 0.0 };
                 let v = sub(&vi, &e.vel[j]);
@@ -634,16 +623,26 @@ mod tests {
     #[test]
     fn the_reported_code_is_the_one_the_passes_dispatch_to() {
         assert_eq!(Code::Scalar.ran(false, false), "scalar");
-        assert_eq!(Code::Avx2.ran(true, false), "scalar");
-        assert_eq!(Code::Avx2.ran(true, true), "scalar");
-        let lanes = Code::fastest() == Code::Avx2;
-        let (plain, lines) = if lanes {
+        for code in [Code::Avx2, Code::Avx512Vl] {
+            assert_eq!(code.ran(true, false), "scalar");
+            assert_eq!(code.ran(true, true), "scalar");
+        }
+        let (plain, lines) = if Code::Avx2.lanes() {
             ("avx2", "avx2 rates, scalar forces")
         } else {
             ("scalar", "scalar")
         };
         assert_eq!(Code::Avx2.ran(false, false), plain);
         assert_eq!(Code::Avx2.ran(false, true), lines);
+        // Asked for without AVX-512VL, the wide lanes fall back to the scalar code, not to AVX2.
+        let (plain, lines) = if Code::Avx512Vl.lanes() {
+            ("avx512vl", "avx512vl rates, scalar forces")
+        } else {
+            ("scalar", "scalar")
+        };
+        assert_eq!(Code::Avx512Vl.ran(false, false), plain);
+        assert_eq!(Code::Avx512Vl.ran(false, true), lines);
+        assert!(Code::fastest().ran(false, false) != "scalar" || !Code::Avx2.lanes());
     }
 
     /// A 9^3 lattice (dx = 1, h = 1.3) whose half x < 4.5 has density `rho_left` and the rest
@@ -718,7 +717,7 @@ mod tests {
             beta: 0.0,
             artificial_stress: None,
         };
-        accelerations(&pairs, &count, &e, fm, &mut acc, &mut visc, Code::Scalar);
+        accelerations(&pairs, &e, fm, &mut acc, &mut visc, Code::Scalar);
         let a = (4 * n + 4) * n + ix;
         (lgrad[a], acc[a])
     }

@@ -64,6 +64,7 @@ impl Solver {
         let started = Instant::now();
         let start_step = self.clock.step;
         self.pairs = 0;
+        let start_selections = self.pair_selections();
         while self.clock.time < end {
             if let Some(sig) = signals::received() {
                 history.flush().map_err(out_err)?;
@@ -130,6 +131,7 @@ impl Solver {
                     !self.d.group.is_empty(),
                 )
                 .to_string(),
+            pair_selections: self.pair_selections() - start_selections,
             peak_midspan_disp_m: self.peaks.midspan,
             peak_midspan_time_s: self.peaks.midspan_time,
             peak_impact_force_n: self.peaks.force,

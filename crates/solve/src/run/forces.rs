@@ -154,7 +154,6 @@ impl Solver {
                 ws.line_c.resize(n_ext, 0.0);
                 passes::line_rates(
                     &ws.pairs,
-                    &ws.count,
                     &e,
                     &self.d.axis,
                     &mut ws.line_l,
@@ -165,7 +164,7 @@ impl Solver {
             if hourglass {
                 ws.stretch.resize(n_ext, 1.0);
                 let hg = springs(&ws.hg_group, &ws.pos0, &[]);
-                passes::bar_stretch(&ws.pairs, &ws.count, &e, &hg, &mut ws.stretch[..n]);
+                passes::bar_stretch(&ws.pairs, &e, &hg, &mut ws.stretch[..n]);
                 self.mirrors.refresh_scalar(&mut ws.stretch, n);
             }
         }
@@ -321,18 +320,10 @@ impl Solver {
                 beta: self.scene.numerics.viscosity_beta,
                 artificial_stress: artificial.then_some((self.d.w_dx, model.artificial_stress_n)),
             };
-            passes::accelerations(
-                &ws.pairs,
-                &ws.count,
-                &e,
-                fm,
-                &mut st.acc,
-                &mut ws.visc,
-                self.code,
-            );
+            passes::accelerations(&ws.pairs, &e, fm, &mut st.acc, &mut ws.visc, self.code);
             if hourglass {
                 let hg = springs(&ws.hg_group, &ws.pos0, &ws.stretch);
-                passes::bar_hourglass(&ws.pairs, &ws.count, &e, &hg, &mut st.acc, &mut ws.visc);
+                passes::bar_hourglass(&ws.pairs, &e, &hg, &mut st.acc, &mut ws.visc);
             }
         }
 

@@ -226,6 +226,17 @@ impl Solver {
         self.code = code;
     }
 
+    /// The share of the Verlet skin that the passes' pairs reach beyond their support
+    /// (`passes::Pairs`; the results are the same bit for bit, `tests/pairs.rs`).
+    pub fn set_pair_margin(&mut self, share_of_skin: f64) {
+        self.ws.pairs.set_margin_of_skin(share_of_skin);
+    }
+
+    /// How many times the passes' pairs were selected from the Verlet lists.
+    pub fn pair_selections(&self) -> u64 {
+        self.ws.pairs.selections()
+    }
+
     /// Makes the next step search neighbours afresh (benchmarks time the search this way).
     pub fn invalidate_neighbours(&mut self) {
         self.nb.invalidate();
