@@ -338,8 +338,8 @@ macro_rules! blocks {
         mod $module {
             use super::*;
 
-        /// Pass 1's sums of one block, per lane `[drho sum, L (9), average-velocity sum (3)]`, and per
-        /// lane the number of its pairs inside their support.
+        /// Pass 1's sums of one block, per lane `[drho sum, L (9), average-velocity sum (3)]`,
+        /// and per lane the number of its pairs inside their support.
         #[target_feature(enable = $feat)]
         #[allow(clippy::too_many_arguments)]
         pub(super) unsafe fn rates_block<const VOL: bool>(
@@ -369,8 +369,10 @@ macro_rules! blocks {
             let all = splat(f64::from_bits(u64::MAX));
             // Below `full`, no lane test and no bounds test per lane: `k < n[l] <= stride`.
             for k in 0..full {
-                let j: [usize; LANES] = std::array::from_fn(|l| *pj.get_unchecked(l * stride + k) as usize);
-                let kept = rates_pair::<VOL, false>(e, &pi, &vi, [hi, inv_hi], &j, all, smooth, &mut acc);
+                let j: [usize; LANES] =
+                    std::array::from_fn(|l| *pj.get_unchecked(l * stride + k) as usize);
+                let kept =
+                    rates_pair::<VOL, false>(e, &pi, &vi, [hi, inv_hi], &j, all, smooth, &mut acc);
                 inside = _mm256_add_epi64(inside, _mm256_castpd_si256(kept));
             }
             for k in full..longest {
@@ -382,7 +384,8 @@ macro_rules! blocks {
                         me[l]
                     }
                 });
-                let kept = rates_pair::<VOL, true>(e, &pi, &vi, [hi, inv_hi], &j, mask, smooth, &mut acc);
+                let kept =
+                    rates_pair::<VOL, true>(e, &pi, &vi, [hi, inv_hi], &j, mask, smooth, &mut acc);
                 inside = _mm256_add_epi64(inside, _mm256_castpd_si256(_mm256_and_pd(mask, kept)));
             }
             let mut minus = [0i64; LANES];
@@ -390,8 +393,8 @@ macro_rules! blocks {
             (transpose(&acc), minus.map(|c| -c))
         }
 
-        /// Pass 2's sums of one block, per lane `[acceleration (3), viscous power sum, artificial-stress
-        /// acceleration (3)]`.
+        /// Pass 2's sums of one block, per lane `[acceleration (3), viscous power sum,
+        /// artificial-stress acceleration (3)]`.
         #[target_feature(enable = $feat)]
         #[allow(clippy::too_many_arguments)]
         pub(super) unsafe fn acc_block<const AS: bool, const VOL: bool>(
