@@ -7,52 +7,29 @@
 //! material history in every bit. On a CPU without AVX2 (or AVX-512VL) those runs are scalar and
 //! the test checks only determinism.
 
-use rcsph_exchange::{ParticleSet, Scene};
+mod bits;
+
+use bits::{k2000, state_bits};
+use rcsph_exchange::ParticleSet;
 use rcsph_solve::passes::Code;
 use rcsph_solve::run::Solver;
-use std::path::Path;
 
-fn k2000(sets: &[&str]) -> ParticleSet {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../workflows/k2000-4.4.toml");
-    let mut all = vec!["numerics.dx=0.025".to_string()];
-    all.extend(sets.iter().map(|s| s.to_string()));
-    let scene = Scene::from_file(&path, &all).unwrap_or_else(|e| panic!("{e}"));
-    rcsph_prep::prepare(&scene, &path.display().to_string())
-        .unwrap_or_else(|e| panic!("{e}"))
-        .set
-}
-
-/// Every state array of a solver after `steps` steps with `code`, as bits.
-fn state_bits(set: &ParticleSet, code: Code, steps: u64) -> Vec<u64> {
+/// The state after `steps` steps with `code`, as bits.
+fn run(set: &ParticleSet, code: Code, steps: u64) -> Vec<u64> {
     let mut s = Solver::new(set, set.scene.clone()).unwrap();
     s.set_pass_code(code);
     for _ in 0..steps {
         s.step();
     }
-    assert!(s.instability().is_none(), "{:?}", s.instability());
-    let st = &s.state;
-    let mut bits = Vec::new();
-    for v in [&st.pos, &st.vel, &st.acc, &st.xsph] {
-        bits.extend(v.iter().flatten().map(|x| x.to_bits()));
-    }
-    for v in [&st.stress, &st.strain] {
-        bits.extend(v.iter().flatten().map(|x| x.to_bits()));
-    }
-    for v in [&st.rho, &st.h, &st.history] {
-        bits.extend(v.iter().map(|x| x.to_bits()));
-    }
-    bits.extend(st.flags.iter().map(|&f| f as u64));
-    bits.push(s.clock.time.to_bits());
-    bits.push(s.energy.error().to_bits());
-    bits
+    state_bits(&s)
 }
 
 /// Each lanes code against the scalar passes (a code the CPU lacks runs the scalar passes).
 fn same_bits(sets: &[&str], steps: u64) {
     let set = k2000(sets);
-    let scalar = state_bits(&set, Code::Scalar, steps);
+    let scalar = run(&set, Code::Scalar, steps);
     for code in [Code::Avx2, Code::Avx512Vl] {
-        let lanes = state_bits(&set, code, steps);
+        let lanes = run(&set, code, steps);
         assert_eq!(scalar.len(), lanes.len());
         let differ = scalar.iter().zip(&lanes).filter(|(a, b)| a != b).count();
         println!(

@@ -7,22 +7,15 @@
 //! value is compared; the default margin must also have kept its pairs over most steps, else the
 //! test would compare the same selection three times.
 
-use rcsph_exchange::{ParticleSet, Scene};
+mod bits;
+
+use bits::{k2000, state_bits};
+use rcsph_exchange::ParticleSet;
 use rcsph_solve::run::Solver;
-use std::path::Path;
 
-fn k2000(sets: &[&str]) -> ParticleSet {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../workflows/k2000-4.4.toml");
-    let mut all = vec!["numerics.dx=0.025".to_string()];
-    all.extend(sets.iter().map(|s| s.to_string()));
-    let scene = Scene::from_file(&path, &all).unwrap_or_else(|e| panic!("{e}"));
-    rcsph_prep::prepare(&scene, &path.display().to_string())
-        .unwrap_or_else(|e| panic!("{e}"))
-        .set
-}
-
-/// Every state array after `steps` steps with the pairs' margin at `margin` of the skin (None:
-/// the default), as bits, and how many times the pairs were selected.
+/// The state after `steps` steps with the pairs' margin at `margin` of the skin (None: the
+/// default), as bits with the count of neighbours inside the support, and how many times the
+/// pairs were selected.
 fn run(set: &ParticleSet, margin: Option<f64>, steps: u64) -> (Vec<u64>, u64) {
     let mut s = Solver::new(set, set.scene.clone()).unwrap();
     if let Some(m) = margin {
@@ -31,21 +24,7 @@ fn run(set: &ParticleSet, margin: Option<f64>, steps: u64) -> (Vec<u64>, u64) {
     for _ in 0..steps {
         s.step();
     }
-    assert!(s.instability().is_none(), "{:?}", s.instability());
-    let st = &s.state;
-    let mut bits = Vec::new();
-    for v in [&st.pos, &st.vel, &st.acc, &st.xsph] {
-        bits.extend(v.iter().flatten().map(|x| x.to_bits()));
-    }
-    for v in [&st.stress, &st.strain] {
-        bits.extend(v.iter().flatten().map(|x| x.to_bits()));
-    }
-    for v in [&st.rho, &st.h, &st.history] {
-        bits.extend(v.iter().map(|x| x.to_bits()));
-    }
-    bits.extend(st.flags.iter().map(|&f| f as u64));
-    bits.push(s.clock.time.to_bits());
-    bits.push(s.energy.error().to_bits());
+    let mut bits = state_bits(&s);
     bits.push(s.neighbour_pairs());
     (bits, s.pair_selections())
 }
