@@ -79,7 +79,9 @@ impl Pairs {
         {
             return false;
         }
-        // A pair's distance changes by at most the sum of its particles' displacements.
+        // A pair's distance changes by at most the sum of its particles' displacements. A
+        // position that is not a number counts as moved, so that its pairs are selected as the
+        // passes' filter kept them, every candidate in (the guard then stops the run).
         let lim = 0.25 * self.margin * self.margin;
         let moved = pos[..n_real]
             .par_iter()
@@ -87,7 +89,9 @@ impl Pairs {
             .with_min_len(4096)
             .any(|(p, q)| {
                 let d = sub(p, q);
-                dot(&d, &d) > lim
+                #[allow(clippy::neg_cmp_op_on_partial_ord)]
+                let moved = !(dot(&d, &d) <= lim);
+                moved
             });
         let grew = h
             .par_iter()
@@ -173,9 +177,15 @@ mod tests {
         p.refresh(&nb, &pos, &[1.1, 1.0], 2);
         assert_eq!(p.selections(), 4);
         assert_eq!(pairs_of_0(&p), vec![1]);
+        // A position that is not a number: selected again, the pair kept.
+        let mut nan = pos.clone();
+        nan[1][0] = f64::NAN;
+        p.refresh(&nb, &nan, &h, 2);
+        assert_eq!(p.selections(), 5);
+        assert_eq!(pairs_of_0(&p), vec![1]);
         // New Verlet lists: selected again.
         nb.build(&pos, &h, 2, 0.4);
         p.refresh(&nb, &pos, &h, 2);
-        assert_eq!(p.selections(), 5);
+        assert_eq!(p.selections(), 6);
     }
 }
