@@ -3,8 +3,8 @@
 //!
 //! Every particle scans the 27 cells around its own in a fixed order and keeps the particles
 //! within its pair support plus `skin`; its list is then sorted by index. Until some particle has
-//! moved by more than `skin / 2` since the build, every pair inside the support is still in the
-//! lists; the passes draw from them the candidates within the support and a thin margin
+//! moved by more than `skin / 2` since the build, or a smoothing length has grown, every pair
+//! inside the support is still in the lists; the passes draw from them the candidates within the support and a thin margin
 //! (`passes::Pairs`), whose pairs outside the support add exact zeros. Because lists are in
 //! index order and those zeros change no sum, the sums are the same whichever step the lists
 //! were built at (a restart rebuilds them at once) and for any thread count. Lists have a fixed
@@ -32,8 +32,10 @@ pub struct Neighbours {
     /// `i * stride .. i * stride + cross_count[i]` (empty unless bodies are split).
     cross: Vec<u32>,
     cross_count: Vec<u32>,
-    /// Positions of the real particles at the last build, and the skin of that build.
+    /// Positions and smoothing lengths of the real particles at the last build, and the skin of
+    /// that build.
     ref_pos: Vec<[f64; 3]>,
+    ref_h: Vec<f64>,
     skin: f64,
     /// Counts the builds and body splits, so that a list drawn from these
     /// ([`crate::passes::Pairs`]) knows when they changed under it.
@@ -150,6 +152,23 @@ impl Grid {
     }
 }
 
+/// Whether a point of `pos` lies farther than `dist` from its place in `reference` (the two of
+/// equal length); a position that is not a number counts as moved, so that lists drawn up
+/// before it are drawn up again with it. A pair's distance changes by at most the sum of its
+/// particles' displacements, so lists built with a skin of twice `dist` still hold every pair.
+pub(crate) fn moved_beyond(pos: &[[f64; 3]], reference: &[[f64; 3]], dist: f64) -> bool {
+    let lim = dist * dist;
+    pos.par_iter()
+        .zip(reference.par_iter())
+        .with_min_len(4096)
+        .any(|(p, q)| {
+            let d = [p[0] - q[0], p[1] - q[1], p[2] - q[2]];
+            #[allow(clippy::neg_cmp_op_on_partial_ord)]
+            let moved = !(d[0] * d[0] + d[1] * d[1] + d[2] * d[2] <= lim);
+            moved
+        })
+}
+
 /// The permutation that sorts particles by cell (cells of side `cell`), stable in index order:
 /// neighbours then sit close in memory.
 pub fn cell_order(pos: &[[f64; 3]], cell: f64) -> Vec<usize> {
@@ -165,20 +184,21 @@ impl Neighbours {
         self.ref_pos.clear();
     }
 
-    /// Whether a real particle has moved by more than half the skin since the last build, so
-    /// that the lists may miss a pair (always true before the first build).
-    pub fn stale(&self, pos: &[[f64; 3]]) -> bool {
-        if self.ref_pos.len() != pos.len() {
+    /// Whether the lists may miss a pair at the real particles' positions `pos` and smoothing
+    /// lengths `h`: a particle has moved by more than half the skin since the last build, or a
+    /// smoothing length has grown (always true before the first build). The ghosts move and
+    /// keep their lengths with their sources.
+    pub fn stale(&self, pos: &[[f64; 3]], h: &[f64]) -> bool {
+        if self.ref_pos.len() != pos.len() || self.ref_h.len() != h.len() {
             return true;
         }
-        let lim = 0.25 * self.skin * self.skin;
-        pos.par_iter()
-            .zip(self.ref_pos.par_iter())
+        let grew = h
+            .par_iter()
+            .zip(self.ref_h.par_iter())
             .with_min_len(4096)
-            .any(|(p, q)| {
-                let d = [p[0] - q[0], p[1] - q[1], p[2] - q[2]];
-                d[0] * d[0] + d[1] * d[1] + d[2] * d[2] > lim
-            })
+            // Grown, or not a number.
+            .any(|(a, b)| a.partial_cmp(b).is_none_or(|o| o.is_gt()));
+        grew || moved_beyond(pos, &self.ref_pos, 0.5 * self.skin)
     }
 
     /// Rebuilds the lists of the first `n_real` particles of `pos` (the rest are ghosts: they are
@@ -192,6 +212,8 @@ impl Neighbours {
         self.cross_count.clear();
         self.ref_pos.clear();
         self.ref_pos.extend_from_slice(&pos[..n_real]);
+        self.ref_h.clear();
+        self.ref_h.extend_from_slice(&h[..n_real]);
         self.cell_of.clear();
         self.cell_of
             .extend(pos.iter().map(|p| grid.linear(grid.coords(p)) as u32));

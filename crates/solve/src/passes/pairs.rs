@@ -7,40 +7,51 @@
 //! sum that starts at `+0.0` never becomes `-0.0` (in round-to-nearest `x + y` is `-0.0` only
 //! when both are), so adding a zero leaves it unchanged bit for bit. The passes therefore give the
 //! filtered sums exactly while they evaluate a few per cent more pairs, and the selection runs
-//! only when it may have missed a pair: when the candidate lists change, a real particle has
-//! moved by half the margin since the selection (ghosts move with their sources), or a smoothing
-//! length has grown. Which step selected the pairs then changes no result, as with the Verlet
-//! lists (`crate::neighbours`).
+//! only when it may have missed a pair: when the candidate lists change (they are rebuilt, among
+//! other times, when a smoothing length grows) or a real particle has moved by half the margin
+//! since the selection (ghosts move with their sources). Which step selected the pairs then
+//! changes no result, as with the Verlet lists (`crate::neighbours`).
 
 use crate::equations::{dot, sub};
-use crate::neighbours::Neighbours;
+use crate::neighbours::{moved_beyond, Neighbours};
 use rayon::prelude::*;
 use std::ops::Range;
 
 /// The margin as a share of the Verlet skin (0.3 dx, so 0.019 dx): the smaller, the fewer pairs
 /// in the margin (about three times the margin over the support, 2 % at eta 1.3) but the more
 /// often the selection runs, each costing about what the filter did per step. On the README's
-/// quick run it selected 246 times in 25 101 steps at this share, 128 times at twice it
-/// (docs/performance.md, the 2026-12-25 entry on the kept pairs).
+/// quick run it selected 246 times in 25 101 steps at this share, 128 times at twice it (this
+/// constant changed and rebuilt; docs/performance.md, the 2026-12-25 entry on the kept pairs).
 const MARGIN_OF_SKIN: f64 = 0.0625;
 
 /// For particle i, slots `i * stride .. i * stride + n[i]` hold its selected neighbours in list
 /// order. Buffers grow with the Verlet stride and are reused.
-#[derive(Debug, Default)]
+#[derive(Debug)]
 pub struct Pairs {
     pub(super) stride: usize,
     pub(super) j: Vec<u32>,
     pub(super) n: Vec<u32>,
     /// The generation of the Verlet lists the selection was drawn from (None before the first).
     from: Option<u64>,
-    /// The margin's share of the skin when set ([`Pairs::set_margin_of_skin`]), else
-    /// [`MARGIN_OF_SKIN`].
-    margin_of_skin: Option<f64>,
-    margin: f64,
-    /// Positions of the real particles and smoothing lengths of all at the selection.
+    /// The margin's share of the Verlet skin.
+    share: f64,
+    /// Positions of the real particles at the selection.
     ref_pos: Vec<[f64; 3]>,
-    ref_h: Vec<f64>,
     selections: u64,
+}
+
+impl Default for Pairs {
+    fn default() -> Self {
+        Pairs {
+            stride: 0,
+            j: Vec::new(),
+            n: Vec::new(),
+            from: None,
+            share: MARGIN_OF_SKIN,
+            ref_pos: Vec::new(),
+            selections: 0,
+        }
+    }
 }
 
 impl Pairs {
@@ -54,7 +65,7 @@ impl Pairs {
     /// again whenever a particle moved) and forgets the selection. Results do not depend on it
     /// (`tests/pairs.rs`); its cost does (`benches/elastic_block.rs`).
     pub fn set_margin_of_skin(&mut self, share: f64) {
-        self.margin_of_skin = Some(share);
+        self.share = share;
         self.from = None;
     }
 
@@ -64,52 +75,27 @@ impl Pairs {
     }
 
     /// Selects the pairs again where they may miss one at `pos` and `h` (reals followed by
-    /// ghosts; the first `n_real` have lists).
+    /// ghosts; the first `n_real` have lists), from `nb`'s lists, which are current.
     pub(super) fn refresh(&mut self, nb: &Neighbours, pos: &[[f64; 3]], h: &[f64], n_real: usize) {
-        if !self.covers(nb, pos, h, n_real) {
+        let covered = self.from == Some(nb.generation())
+            && !moved_beyond(&pos[..n_real], &self.ref_pos, 0.5 * self.margin(nb));
+        if !covered {
             self.select(nb, pos, h, n_real);
         }
     }
 
-    /// Whether every pair inside its support at `pos`, `h` is among the selected ones.
-    fn covers(&self, nb: &Neighbours, pos: &[[f64; 3]], h: &[f64], n_real: usize) -> bool {
-        if self.from != Some(nb.generation())
-            || self.ref_pos.len() != n_real
-            || self.ref_h.len() != h.len()
-        {
-            return false;
-        }
-        // A pair's distance changes by at most the sum of its particles' displacements. A
-        // position that is not a number counts as moved, so that its pairs are selected as the
-        // passes' filter kept them, every candidate in (the guard then stops the run).
-        let lim = 0.25 * self.margin * self.margin;
-        let moved = pos[..n_real]
-            .par_iter()
-            .zip(self.ref_pos.par_iter())
-            .with_min_len(4096)
-            .any(|(p, q)| {
-                let d = sub(p, q);
-                #[allow(clippy::neg_cmp_op_on_partial_ord)]
-                let moved = !(dot(&d, &d) <= lim);
-                moved
-            });
-        let grew = h
-            .par_iter()
-            .zip(self.ref_h.par_iter())
-            .with_min_len(4096)
-            // Grown, or not a number.
-            .any(|(a, b)| a.partial_cmp(b).is_none_or(|o| o.is_gt()));
-        !moved && !grew
+    /// The margin beyond the support, for `nb`'s skin.
+    fn margin(&self, nb: &Neighbours) -> f64 {
+        self.share * nb.skin()
     }
 
     /// Keeps each real particle's candidates within its pair support plus the margin, in list
     /// order; a pair whose distance is not a number stays in, as the passes' sums should see it.
     fn select(&mut self, nb: &Neighbours, pos: &[[f64; 3]], h: &[f64], n_real: usize) {
         self.stride = nb.stride().max(1);
-        self.margin = self.margin_of_skin.unwrap_or(MARGIN_OF_SKIN) * nb.skin();
         self.j.resize(n_real * self.stride, 0);
         self.n.resize(n_real, 0);
-        let margin = self.margin;
+        let margin = self.margin(nb);
         self.j
             .par_chunks_mut(self.stride)
             .zip(self.n.par_iter_mut())
@@ -131,8 +117,6 @@ impl Pairs {
             });
         self.ref_pos.clear();
         self.ref_pos.extend_from_slice(&pos[..n_real]);
-        self.ref_h.clear();
-        self.ref_h.extend_from_slice(h);
         self.from = Some(nb.generation());
         self.selections += 1;
     }
@@ -169,23 +153,25 @@ mod tests {
         p.refresh(&nb, &pos, &h, 2);
         assert_eq!(p.selections(), 2);
         assert_eq!(pairs_of_0(&p), vec![1]);
-        // A grown smoothing length may reach a candidate: selected again.
+        // A grown smoothing length may reach a candidate: the Verlet lists are stale, and the
+        // pairs drawn from their rebuild hold it.
         pos[1][0] = 2.1;
         p.refresh(&nb, &pos, &h, 2);
         assert_eq!(p.selections(), 3);
         assert!(pairs_of_0(&p).is_empty());
-        p.refresh(&nb, &pos, &[1.1, 1.0], 2);
+        let grown = [1.1, 1.0];
+        assert!(!nb.stale(&pos, &h) && nb.stale(&pos, &grown));
+        nb.build(&pos, &grown, 2, 0.4);
+        p.refresh(&nb, &pos, &grown, 2);
         assert_eq!(p.selections(), 4);
         assert_eq!(pairs_of_0(&p), vec![1]);
-        // A position that is not a number: selected again, the pair kept.
+        // A position that is not a number counts as moved: lists and pairs are drawn up again,
+        // the pair kept as the passes' sums should see it.
         let mut nan = pos.clone();
         nan[1][0] = f64::NAN;
-        p.refresh(&nb, &nan, &h, 2);
+        assert!(nb.stale(&nan, &grown));
+        p.refresh(&nb, &nan, &grown, 2);
         assert_eq!(p.selections(), 5);
         assert_eq!(pairs_of_0(&p), vec![1]);
-        // New Verlet lists: selected again.
-        nb.build(&pos, &h, 2, 0.4);
-        p.refresh(&nb, &pos, &h, 2);
-        assert_eq!(p.selections(), 6);
     }
 }

@@ -22,7 +22,7 @@ impl Solver {
         // side); otherwise the ghosts follow their sources.
         let skin = self.d.skin;
         fill(&mut ws.pos, &st.pos);
-        let mut rebuild = self.nb.stale(&st.pos);
+        let mut rebuild = self.nb.stale(&st.pos, &st.h);
         if !rebuild {
             ws.pos.resize(n + self.mirrors.source.len(), [0.0; 3]);
             rebuild = !self.mirrors.refresh_positions(&mut ws.pos, n);
