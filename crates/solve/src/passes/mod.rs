@@ -523,10 +523,11 @@ fn acc_impl<const AS: bool, const CORR: bool, const VOL: bool>(
                 let x = sub(&pi, &e.pos[j]);
                 let r2 = dot(&x, &x);
                 let h_ab = 0.5 * (hi + e.h[j]);
+                let r = r2.sqrt();
                 // Pass 1's gradient of the pair, from the same positions and lengths.
-                let f = kernel::grad_factor(r2.sqrt(), h_ab);
+                let f = kernel::grad_factor(r, h_ab);
                 let grad = [f * x[0], f * x[1], f * x[2]];
-                let w = if AS { kernel::w(r2.sqrt(), h_ab) } else { 0.0 };
+                let w = if AS { kernel::w(r, h_ab) } else { 0.0 };
                 let v = sub(&vi, &e.vel[j]);
                 // Artificial stress `R_ab f^n` of the pair and its acceleration.
                 let mut r = [0.0; 6];
@@ -627,21 +628,17 @@ mod tests {
             assert_eq!(code.ran(true, false), "scalar");
             assert_eq!(code.ran(true, true), "scalar");
         }
-        let (plain, lines) = if Code::Avx2.lanes() {
-            ("avx2", "avx2 rates, scalar forces")
-        } else {
-            ("scalar", "scalar")
-        };
-        assert_eq!(Code::Avx2.ran(false, false), plain);
-        assert_eq!(Code::Avx2.ran(false, true), lines);
-        // Asked for without AVX-512VL, the wide lanes fall back to the scalar code, not to AVX2.
-        let (plain, lines) = if Code::Avx512Vl.lanes() {
-            ("avx512vl", "avx512vl rates, scalar forces")
-        } else {
-            ("scalar", "scalar")
-        };
-        assert_eq!(Code::Avx512Vl.ran(false, false), plain);
-        assert_eq!(Code::Avx512Vl.ran(false, true), lines);
+        // Asked for without its CPU features, a lanes code falls back to the scalar one (the
+        // wide lanes not to AVX2).
+        for (code, name) in [(Code::Avx2, "avx2"), (Code::Avx512Vl, "avx512vl")] {
+            let (plain, lines) = if code.lanes() {
+                (name.to_string(), format!("{name} rates, scalar forces"))
+            } else {
+                ("scalar".to_string(), "scalar".to_string())
+            };
+            assert_eq!(code.ran(false, false), plain);
+            assert_eq!(code.ran(false, true), lines);
+        }
         assert!(Code::fastest().ran(false, false) != "scalar" || !Code::Avx2.lanes());
     }
 
