@@ -13,6 +13,10 @@
 //! Several codes or margins, comma-separated, make one solver for each combination; they step in
 //! turn, one step each, each timed on its own, so that the machine's drift (+-30 % between runs
 //! here) falls on all of them alike.
+//!
+//! Each row gives the mean step (the throughput and the first scaling column), then the fastest
+//! and the median of its timed steps and the fastest step's scaling: the host's noise only adds
+//! time, so the fastest step of a run is the least disturbed figure of the code's speed.
 
 #[path = "../tests/common/mod.rs"]
 mod common;
@@ -84,7 +88,7 @@ fn main() {
     let margin_name = |m: &Option<f64>| m.map_or("default".to_string(), |m| format!("{m}"));
     println!("elastic block: {n} particles ({edge}^3), eta 1.3, stress form {form}, {steps} timed steps after 2 warm-up steps");
     println!(
-        "{:>7} {:>14} {:>16} {:>20} {:>11} {:>8} {:>10} {:>8} {:>9}",
+        "{:>7} {:>14} {:>16} {:>20} {:>11} {:>8} {:>10} {:>8} {:>9} {:>9} {:>9} {:>8}",
         "threads",
         "s/step",
         "particle-steps/s",
@@ -93,7 +97,10 @@ fn main() {
         "scaling",
         "selections",
         "margin",
-        "passes"
+        "passes",
+        "fastest",
+        "median",
+        "scaling"
     );
     // `RCSPH_BENCH_MODES` = `reused`, `fresh` or `both` (default): which of the two to run, so
     // that a profile of one is not mixed with the other.
@@ -119,7 +126,8 @@ fn main() {
                 "lists reused through the skin:"
             }
         );
-        let mut base: Vec<Option<f64>> = vec![None; variants.len()];
+        // Per variant, the 1-thread run's mean, fastest and median step, for the scaling columns.
+        let mut base: Vec<Option<[f64; 3]>> = vec![None; variants.len()];
         for &threads in &thread_counts {
             let pool = rayon::ThreadPoolBuilder::new()
                 .num_threads(threads)
@@ -140,7 +148,7 @@ fn main() {
                     })
                     .collect();
                 let before: Vec<u64> = solvers.iter().map(|s| s.pair_selections()).collect();
-                let mut wall = vec![0.0; solvers.len()];
+                let mut wall = vec![Vec::with_capacity(steps as usize); solvers.len()];
                 for _ in 0..steps {
                     for (s, w) in solvers.iter_mut().zip(&mut wall) {
                         if fresh {
@@ -148,32 +156,36 @@ fn main() {
                         }
                         let t0 = Instant::now();
                         s.step();
-                        *w += t0.elapsed().as_secs_f64();
+                        w.push(t0.elapsed().as_secs_f64());
                     }
                 }
                 solvers
                     .iter()
                     .zip(wall)
                     .zip(before)
-                    .map(|((s, w), b)| {
+                    .map(|((s, mut w), b)| {
+                        let mean = w.iter().sum::<f64>() / w.len() as f64;
+                        w.sort_by(f64::total_cmp);
                         (
-                            w / steps as f64,
+                            [mean, w[0], w[w.len() / 2]],
                             s.neighbour_pairs() as f64 / n as f64,
                             s.pair_selections() - b,
                         )
                     })
                     .collect::<Vec<_>>()
             });
-            for (k, (per_step, nbrs, selections)) in rows.into_iter().enumerate() {
+            for (k, ([per_step, fastest, median], nbrs, selections)) in rows.into_iter().enumerate()
+            {
                 let ps = n as f64 / per_step;
                 // Both passes visit every ordered pair once.
                 let pairs = 2.0 * nbrs * n as f64 / per_step;
-                let scaling = base[k].map_or(1.0, |b: f64| b / per_step);
-                base[k].get_or_insert(per_step);
+                let scaling = base[k].map_or(1.0, |b: [f64; 3]| b[0] / per_step);
+                let fastest_scaling = base[k].map_or(1.0, |b| b[1] / fastest);
+                base[k].get_or_insert([per_step, fastest, median]);
                 let (code, m) = &variants[k];
                 let (m, code) = (margin_name(m), code.ran(false, false));
                 println!(
-                    "{threads:>7} {per_step:>14.4} {ps:>16.3e} {pairs:>20.3e} {nbrs:>11.1} {scaling:>8.2} {selections:>10} {m:>8} {code:>9}"
+                    "{threads:>7} {per_step:>14.4} {ps:>16.3e} {pairs:>20.3e} {nbrs:>11.1} {scaling:>8.2} {selections:>10} {m:>8} {code:>9} {fastest:>9.4} {median:>9.4} {fastest_scaling:>8.2}"
                 );
             }
         }

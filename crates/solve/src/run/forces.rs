@@ -1,5 +1,11 @@
 //! One force evaluation at the current positions: mirror ghosts and neighbour lists, pass 1
-//! (rates), the material update with erosion, pass 2 (forces), contact and gravity.
+//! (rates), the material update with erosion, pass 2 (forces), contact and gravity; and the sums
+//! of its per-particle powers and forces.
+//!
+//! Everything over the particles runs in parallel, the copies of the particle arrays for the
+//! ghosts included (serial, they were about 2 % of a 2-thread step and held back the scaling).
+//! The sums stay serial chains in particle order, the same bits for any thread count, and run
+//! side by side instead.
 
 use super::*;
 
@@ -11,7 +17,7 @@ const TORN_OFF: f64 = 0.2;
 impl Solver {
     /// Ghosts, neighbours, both passes, the material update (over `dt`; none when 0) and contact,
     /// at the current positions with the current velocities. Leaves the accelerations in
-    /// `state.acc` and the sums in `self.last`.
+    /// `state.acc` and what `force_totals` sums in the workspace.
     pub(super) fn compute_forces(&mut self, dt: f64) {
         let n = self.state.len();
         let st = &mut self.state;
@@ -44,12 +50,11 @@ impl Solver {
             fill(dst, src);
             self.mirrors.extend_scalar(dst);
         }
-        ws.c.clear();
-        ws.c.extend(st.mat.iter().map(|&m| self.d.sound[m as usize]));
+        let (sound, mat) = (&self.d.sound, &st.mat);
+        fill_with(&mut ws.c, n, |i| sound[mat[i] as usize]);
         self.mirrors.extend_scalar(&mut ws.c);
-        ws.vol.clear();
-        ws.vol
-            .extend(ws.mass.iter().zip(&ws.rho).map(|(m, r)| m / r));
+        let (mass, rho) = (&ws.mass, &ws.rho);
+        fill_with(&mut ws.vol, n_ext, |i| mass[i] / rho[i]);
         if rebuild {
             self.nb.build(&ws.pos, &ws.h, n, skin);
         }
@@ -169,7 +174,8 @@ impl Solver {
             }
         }
 
-        self.pairs += ws.count.iter().map(|&c| c as u64).sum::<u64>();
+        // An integer sum: the same in any order.
+        self.pairs += ws.count.par_iter().map(|&c| c as u64).sum::<u64>();
 
         // Material update, erosion and the per-particle factors of pass 2.
         ws.work.resize(n, 0.0);
@@ -276,12 +282,17 @@ impl Solver {
             }
         }
         // The density and stress factors of the ghosts follow their sources.
-        ws.rho[..n].copy_from_slice(&st.rho);
+        ws.rho[..n]
+            .par_chunks_mut(CHUNK)
+            .zip(st.rho.par_chunks(CHUNK))
+            .for_each(|(d, s)| d.copy_from_slice(s));
         self.mirrors.refresh_scalar(&mut ws.rho, n);
         self.mirrors.refresh_sym(&mut ws.sfac, n);
-        ws.irho.clear();
         if volume {
-            ws.irho.extend(ws.rho.iter().map(|r| 1.0 / r));
+            let rho = &ws.rho;
+            fill_with(&mut ws.irho, n_ext, |i| 1.0 / rho[i]);
+        } else {
+            ws.irho.clear();
         }
         if artificial {
             self.mirrors.refresh_sym(&mut ws.rs, n);
@@ -385,36 +396,91 @@ impl Solver {
         if let Some(axis) = self.scene.model.plane_strain {
             // Plane strain: nothing moves along the axis (docs/model.md 18).
             let k = axis.index();
-            for (a, x) in st.acc.iter_mut().zip(st.xsph.iter_mut()) {
-                a[k] = 0.0;
-                x[k] = 0.0;
-            }
+            (st.acc.par_iter_mut(), st.xsph.par_iter_mut())
+                .into_par_iter()
+                .with_min_len(4096)
+                .for_each(|(a, x)| {
+                    a[k] = 0.0;
+                    x[k] = 0.0;
+                });
         }
-        let mut t = Totals::default();
+    }
+
+    /// The sums of the last force evaluation: each a serial chain in particle order, the
+    /// contact's beside the powers'.
+    pub(super) fn force_totals(&self) -> Totals {
+        let (n, ws) = (self.state.len(), &self.ws);
+        let bodies = !self.d.body.is_empty();
+        // Without contact every particle's contact is zero, and so are its sums.
+        let has_contact = self.impactor.is_some() || !self.scene.supports.is_empty() || bodies;
         // Without a rigid impactor, the impact force is what the other bodies press on the
         // beam (body 0) with, when they meet it by contact.
         let body_impact = bodies && self.impactor.is_none();
-        for i in 0..n {
-            let c = &ws.contact[i];
-            t.impact_force -= c.from_impactor[2];
-            if body_impact && self.d.body[i] == 0 {
-                t.impact_force -= c.from_bodies[2];
+        let contact = || {
+            let mut t = Totals::default();
+            if has_contact {
+                for (i, c) in ws.contact[..n].iter().enumerate() {
+                    t.impact_force -= c.from_impactor[2];
+                    if body_impact && self.d.body[i] == 0 {
+                        t.impact_force -= c.from_bodies[2];
+                    }
+                    t.support_force += c.from_supports[2];
+                    t.contact_energy += c.energy;
+                }
             }
-            t.support_force += c.from_supports[2];
-            t.contact_energy += c.energy;
-            t.viscous_power += ws.visc[i][0];
-            t.artificial_power += ws.visc[i][1];
-            t.stress_work += ws.work[i];
-            t.dissipation += ws.diss[i];
+            t
+        };
+        let powers = || {
+            let mut t = Totals::default();
+            for i in 0..n {
+                t.viscous_power += ws.visc[i][0];
+                t.artificial_power += ws.visc[i][1];
+                t.stress_work += ws.work[i];
+                t.dissipation += ws.diss[i];
+            }
+            t
+        };
+        let (c, p) = rayon::join(contact, powers);
+        Totals {
+            impact_force: c.impact_force,
+            support_force: c.support_force,
+            contact_energy: c.contact_energy,
+            ..p
         }
+    }
+
+    /// Takes the sums of a force evaluation: the impactor's acceleration follows from its force.
+    pub(super) fn take_totals(&mut self, t: Totals) {
         if let Some(imp) = self.impactor.as_mut() {
-            imp.a = t.impact_force / imp.mass + g[2];
+            imp.a = t.impact_force / imp.mass + self.scene.numerics.gravity[2];
         }
         self.last = t;
     }
 }
 
-fn fill<T: Copy>(dst: &mut Vec<T>, src: &[T]) {
-    dst.clear();
-    dst.extend_from_slice(src);
+/// Particles per task of the copies: large enough that a task's overhead is nothing beside its
+/// copy.
+const CHUNK: usize = 8192;
+
+/// `dst = src`, in parallel, keeping `dst`'s allocation (its ghosts are appended after it).
+fn fill<T: Copy + Default + Send + Sync>(dst: &mut Vec<T>, src: &[T]) {
+    dst.truncate(src.len());
+    dst.resize(src.len(), T::default());
+    dst.par_chunks_mut(CHUNK)
+        .zip(src.par_chunks(CHUNK))
+        .for_each(|(d, s)| d.copy_from_slice(s));
+}
+
+/// `dst[i] = f(i)` for `i < len`, in parallel, keeping `dst`'s allocation.
+fn fill_with<T: Copy + Default + Send>(
+    dst: &mut Vec<T>,
+    len: usize,
+    f: impl Fn(usize) -> T + Sync,
+) {
+    dst.truncate(len);
+    dst.resize(len, T::default());
+    dst.par_iter_mut()
+        .enumerate()
+        .with_min_len(CHUNK)
+        .for_each(|(i, d)| *d = f(i));
 }

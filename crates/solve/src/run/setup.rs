@@ -38,6 +38,7 @@ impl Solver {
         };
         let mut solver = Self::assemble(scene, set.materials.clone(), materials, state, impactor)?;
         solver.compute_forces(0.0);
+        solver.take_totals(solver.force_totals());
         solver.energy.kinetic = solver.kinetic();
         solver.energy.initial_kinetic = solver.energy.kinetic;
         solver.energy.contact = solver.last.contact_energy;
@@ -302,12 +303,16 @@ impl Solver {
         Some((now - start - b.supports - b.gravity, scale))
     }
 
+    /// Kinetic energy of the particles and the rigid impactor.
     pub(super) fn kinetic(&self) -> f64 {
-        let imp = self
-            .impactor
+        energy::kinetic(&self.state.mass, &self.state.vel) + self.impactor_kinetic()
+    }
+
+    /// The rigid impactor's kinetic energy (0 without one).
+    pub(super) fn impactor_kinetic(&self) -> f64 {
+        self.impactor
             .as_ref()
-            .map_or(0.0, |i| 0.5 * i.mass * i.w * i.w);
-        energy::kinetic(&self.state.mass, &self.state.vel) + imp
+            .map_or(0.0, |i| 0.5 * i.mass * i.w * i.w)
     }
 
     /// Mid-span deflection, positive downward.

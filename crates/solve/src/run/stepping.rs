@@ -22,12 +22,13 @@ impl Solver {
         let st = &mut self.state;
         self.energy.clamp_work +=
             integrator::kick(&mut st.vel, &st.acc, &st.mass, &st.clamp, clamps, half);
-        // Gravity does its work at the half-step velocity, the one that moves the particles.
-        let mut gw = 0.0;
-        for i in 0..st.len() {
-            let v = st.vel[i];
-            gw += st.mass[i] * (g[0] * v[0] + g[1] * v[1] + g[2] * v[2]);
-        }
+        // Gravity does its work at the half-step velocity, the one that moves the particles; its
+        // ordered sum runs beside the drift, which needs the same velocities.
+        let (pos, vel, mass, xsph) = (&mut st.pos, &st.vel, &st.mass, &st.xsph);
+        let (mut gw, ()) = rayon::join(
+            || integrator::gravity_power(g, mass, vel),
+            || integrator::drift(pos, vel, xsph, dt),
+        );
         if let Some(imp) = self.impactor.as_mut() {
             imp.w += half * imp.a;
             gw += imp.mass * g[2] * imp.w;
@@ -43,25 +44,30 @@ impl Solver {
                 self.zbal.gravity += gravity_half;
             }
         }
-        let st = &mut self.state;
-        integrator::drift(&mut st.pos, &st.vel, &st.xsph, dt);
 
         self.compute_forces(dt);
-        self.energy.stress_work += self.last.stress_work;
-        self.energy.material_dissipation += self.last.dissipation;
-        self.energy.viscous += dt * self.last.viscous_power;
-        self.energy.artificial_stress_work += dt * self.last.artificial_power;
-
         let st = &mut self.state;
         let clamps = &self.scene.clamps;
         self.energy.clamp_work +=
             integrator::kick(&mut st.vel, &st.acc, &st.mass, &st.clamp, clamps, half);
+        // The force sums and the particles' kinetic energy are ordered sums, each one serial
+        // chain; they run side by side.
+        let st = &self.state;
+        let (totals, kinetic) = rayon::join(
+            || self.force_totals(),
+            || energy::kinetic(&st.mass, &st.vel),
+        );
+        self.take_totals(totals);
+        self.energy.stress_work += self.last.stress_work;
+        self.energy.material_dissipation += self.last.dissipation;
+        self.energy.viscous += dt * self.last.viscous_power;
+        self.energy.artificial_stress_work += dt * self.last.artificial_power;
         if let Some(imp) = self.impactor.as_mut() {
             imp.w += half * imp.a;
         }
         self.zbal.supports += half * self.last.support_force;
         self.zbal.gravity += gravity_half;
-        self.energy.kinetic = self.kinetic();
+        self.energy.kinetic = kinetic + self.impactor_kinetic();
         self.energy.contact = self.last.contact_energy;
         self.clock.time += dt;
         self.clock.step += 1;
