@@ -1,7 +1,7 @@
 //! What the three rcsph stages exchange, and how it is stored on disk.
 //!
-//! `rcsph-prep` writes a [`ParticleSet`](particles::ParticleSet) that embeds the resolved
-//! [`Scene`](scene::Scene); `rcsph-solve` reads it and writes [`Frame`](frame::Frame)s and
+//! `rcsph-prep` writes a [`ParticleSet`] that embeds the resolved
+//! [`Scene`]; `rcsph-solve` reads it and writes [`Frame`]s and
 //! checkpoints; `rcsph-post` reads frames. Every binary file goes through [`codec`], so the
 //! on-disk format changes in one place. [`tensor`] holds the symmetric-tensor helpers that the
 //! solver and the post-processor both need, and [`vtu`] the point-cloud VTU writer they share.

@@ -189,7 +189,7 @@ fn add_dyad(out: &mut Sym6, k: f64, x: &[f64; 3], y: &[f64; 3]) {
 }
 
 /// The tensile part `sum_i max(l_i, 0) n_i (x) n_i` of `t` (eigenvalues `l_i`, unit
-/// eigenvectors `n_i`), in closed form ([`Split`]): the apart eigenvalue's share along its
+/// eigenvectors `n_i`), in closed form (the private `Split`): the apart eigenvalue's share along its
 /// eigenvector, plus the tensile part of the 2x2 block (the block itself, nothing, or its larger
 /// eigenvalue along the block's eigenvector at angle `atan2(2b, a - d) / 2`).
 pub fn tensile_part(t: &Sym6) -> Sym6 {

@@ -62,25 +62,17 @@ fn main() {
         ],
     );
     let n = set.len();
-    let margins: Vec<Option<f64>> = std::env::var("RCSPH_BENCH_MARGIN")
-        .unwrap_or_else(|_| "default".into())
-        .split(',')
-        .map(|m| match m.trim() {
-            "default" => None,
-            x => Some(x.parse().expect("RCSPH_BENCH_MARGIN: numbers or `default`")),
-        })
-        .collect();
-    let codes: Vec<Code> = std::env::var("RCSPH_BENCH_CODE")
-        .unwrap_or_else(|_| "fastest".into())
-        .split(',')
-        .map(|c| match c.trim() {
-            "scalar" => Code::Scalar,
-            "avx2" => Code::Avx2,
-            "avx512vl" => Code::Avx512Vl,
-            "fastest" => Code::fastest(),
-            x => panic!("RCSPH_BENCH_CODE: {x} is none of scalar, avx2, avx512vl, fastest"),
-        })
-        .collect();
+    let margins = list("RCSPH_BENCH_MARGIN", "default", |m| match m {
+        "default" => None,
+        x => Some(x.parse().expect("RCSPH_BENCH_MARGIN: numbers or `default`")),
+    });
+    let codes = list("RCSPH_BENCH_CODE", "fastest", |c| match c {
+        "scalar" => Code::Scalar,
+        "avx2" => Code::Avx2,
+        "avx512vl" => Code::Avx512Vl,
+        "fastest" => Code::fastest(),
+        x => panic!("RCSPH_BENCH_CODE: {x} is none of scalar, avx2, avx512vl, fastest"),
+    });
     let variants: Vec<(Code, Option<f64>)> = codes
         .iter()
         .flat_map(|&c| margins.iter().map(move |&m| (c, m)))
@@ -190,4 +182,13 @@ fn main() {
             }
         }
     }
+}
+
+/// The comma-separated values of the variable `var` (or of `default`), each parsed.
+fn list<T>(var: &str, default: &str, parse: impl Fn(&str) -> T) -> Vec<T> {
+    std::env::var(var)
+        .unwrap_or_else(|_| default.into())
+        .split(',')
+        .map(|v| parse(v.trim()))
+        .collect()
 }
