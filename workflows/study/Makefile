@@ -161,7 +161,11 @@ ELASTIC := materials.concrete.tensile_strength=3e9 materials.concrete.compressiv
 ELASTIC_CASES := $(foreach d,$(TOFF_DXS),$(call name,$(d),1.3,0.3)_elastic)
 $(foreach d,$(TOFF_DXS),$(eval $(call case,$(call name,$(d),1.3,0.3)_elastic,numerics.dx=$(d) $(ELASTIC) numerics.end_time=0.004 output.frame_every=0.001)))
 
-# The quarter model (dx must give an even number of particles across the 150 mm width: 25, 12.5 mm).
+# The quarter model (dx must give an even number of particles across the 150 mm width: 25, 12.5,
+# 6.25 mm). The finer reference point of the resolution sweep is the 6.25 mm quarter model
+# (dt 3.97e-7 s, so about 100 000 steps to 40 ms; its first 2 600 steps ran at 7.8 steps/s on
+# two threads, 2026-12-25, which makes about 3.6 h):
+#   make quarter QUARTER_DXS=0.00625 END=0.04 THREADS=2
 QUARTER_DXS ?= 0.025
 QUARTER_CASES := $(foreach d,$(QUARTER_DXS),$(call name,$(d),1.3,0.3)_quarter)
 $(foreach d,$(QUARTER_DXS),$(eval $(call case,$(call name,$(d),1.3,0.3)_quarter,numerics.dx=$(d) model.symmetry=quarter)))
