@@ -5,7 +5,8 @@
 //! older one's rows carried in its `rows.txt`, gives the table of one folder holding every run.
 //! Uneven refinement ratios (25 / 16.7 / 10 mm) give their order and limit too, and an earlier
 //! row without a wall time ("-") is printed as such and kept out of `pareto.csv`. Asked to,
-//! the script takes the finest run as the reference where there is no limit.
+//! the script takes the finest run as the reference where there is no limit. A quarter model is
+//! its dx's resolution point where no half model has that dx, and only then.
 
 use std::fs;
 use std::path::Path;
@@ -13,7 +14,12 @@ use std::process::Command;
 
 /// A finished study case with the given peak (m), as `rcsph-solve` would leave it.
 fn case(out: &Path, dx: &str, peak: f64) {
-    let run = out.join(format!("dx{dx}_eta1.3_cfl0.3")).join("run");
+    case_named(out, &format!("dx{dx}_eta1.3_cfl0.3"), peak);
+}
+
+/// The same for the case `name` (a quarter model, another model).
+fn case_named(out: &Path, name: &str, peak: f64) {
+    let run = out.join(name).join("run");
     fs::create_dir_all(&run).unwrap();
     fs::write(
         run.join("summary.json"),
@@ -219,4 +225,37 @@ fn an_untimed_earlier_row_has_no_wall_time_and_no_pareto_point() {
         "case,wall_s,peak_m,error\ndx0.02_eta1.3_cfl0.3,3.0,0.104,0.04\n\
          dx0.04_eta1.3_cfl0.3,3.0,0.108,0.08\n"
     );
+}
+
+/// The sweep's finest point is the 6.25 mm quarter model (the half model would cost twice as
+/// much): a quarter run is its dx's resolution point where no half run has that dx, and a half
+/// run wins where both have one (the quarter run at 0.02 has a wrong peak here, and must not
+/// move the limit).
+#[test]
+fn a_quarter_model_is_a_resolution_point_only_where_no_half_model_has_its_dx() {
+    // peak = 0.1 + 0.2 dx at 0.01 (quarter), 0.02 and 0.04 (half): order 1, limit 100 mm.
+    let dir = tempfile::tempdir().unwrap();
+    case_named(dir.path(), "dx0.01_eta1.3_cfl0.3_quarter", 0.102);
+    case(dir.path(), "0.02", 0.104);
+    case(dir.path(), "0.04", 0.108);
+    case_named(dir.path(), "dx0.02_eta1.3_cfl0.3_quarter", 0.150);
+    let t = run_table(dir.path(), &[]);
+    assert!(
+        t.contains("Richardson from dx = 0.01, 0.02, 0.04 m: observed order p = 1.00, extrapolated peak 100.00 mm"),
+        "{t}"
+    );
+    assert!(t.contains("| 0.04 | 108.00 | +8.0 % |"), "{t}");
+    // The quarter at 0.02 is still a row of the same model, with its error against the limit.
+    assert!(
+        t.contains("| dx0.02_eta1.3_cfl0.3_quarter | 10 | 20 | 3.0 |"),
+        "{t}"
+    );
+    assert!(t.contains("| +50.0 % |"), "{t}");
+    // And the finest reference is the quarter run where asked for and there is no limit.
+    let dir = tempfile::tempdir().unwrap();
+    case_named(dir.path(), "dx0.01_eta1.3_cfl0.3_quarter", 0.150);
+    case(dir.path(), "0.02", 0.120);
+    case(dir.path(), "0.04", 0.100);
+    let t = run_table_with(dir.path(), &[], "finest");
+    assert!(t.contains("(dx = 0.01 m, peak 150.00 mm)"), "{t}");
 }

@@ -3,7 +3,8 @@
 # Residual = mid-span deflection at the end of the run; eroded = particles eroded by then;
 # energy error = largest |energy_error|.
 # The reference is the Richardson extrapolation of the peaks of the three finest resolution runs
-# (eta 1.3, cfl 0.3), with the observed order p solved from
+# (eta 1.3, cfl 0.3; a quarter model is its dx's resolution run where no half model has that dx,
+# the two giving the same mid-span history within 1 %), with the observed order p solved from
 # (f1 - f2)/(f2 - f3) = (h1^p - h2^p)/(h2^p - h3^p) by bisection; every run gets the error of
 # its peak against it where it is the same model at other numerical settings (dx, eta, cfl, the
 # quarter model, the corrected gradient; not erosion off or another impactor), and
@@ -47,9 +48,16 @@ for earlier in "$@"; do
 done
 { echo "# name particles steps wall_s particle_steps_per_s peak_m peak_time_s residual_m max_energy_error eroded"
   sort -k1,1 "$rows"; } > "$out/rows.txt"
+# The resolution runs, one per dx (the half model where a quarter has the same dx), finest first,
+# as "DX NAME_REST particles steps wall_s particle_steps_per_s peak_m ...".
+resolution() {
+    grep -E '^dx[0-9.]+_eta1\.3_cfl0\.3(_quarter)? ' "$rows" | sed 's/^dx\([0-9.]*\)_/\1 /' |
+        awk '{ print $1, ($2 ~ /_quarter$/), $0 }' | sort -k1,1g -k2,2n | awk '!seen[$1]++' |
+        cut -d' ' -f3-
+}
 # Richardson from the three finest resolution runs: "ok P FINF H1 H2 H3 F1 F2 F3 W1 W2 W3" or
 # "no MESSAGE".
-rich=$(grep '_eta1.3_cfl0.3 ' "$rows" | sed 's/^dx\([0-9.]*\)_/\1 /' | sort -g | head -3 | awk '
+rich=$(resolution | head -3 | awk '
     { h[NR] = $1; f[NR] = $7; w[NR] = $5 }
     END {
         if (NR < 3) { print "no (fewer than three resolution runs: no Richardson extrapolation)"; exit }
@@ -72,7 +80,7 @@ read -r status p finf h1 h2 h3 f1 f2 f3 w1 w2 w3 <<< "$rich"
 # The finest resolution run as the reference, when asked for and there is no limit: "DX PEAK".
 finest=""
 if [ "$status" != ok ] && [ "${REFERENCE:-}" = finest ]; then
-    finest=$(grep '_eta1.3_cfl0.3 ' "$rows" | sed 's/^dx\([0-9.]*\)_/\1 /' | sort -g | head -1 | awk '{ print $1, $7 }')
+    finest=$(resolution | head -1 | awk '{ print $1, $7 }')
     [ -n "$finest" ] && finf=${finest#* }
 fi
 echo "| case | particles | steps | wall (s) | particle-steps/s | peak (mm) | time to peak (ms) | residual at end (mm) | eroded at end | energy error | peak error vs reference |"
