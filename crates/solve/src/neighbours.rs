@@ -4,12 +4,12 @@
 //! Every particle scans the 27 cells around its own in a fixed order and keeps the particles
 //! within its pair support plus `skin`; its list is then sorted by index. Until some particle has
 //! moved by more than `skin / 2` since the build, or a smoothing length has grown, every pair
-//! inside the support is still in the lists; the passes draw from them the candidates within the support and a thin margin
-//! (`passes::Pairs`), whose pairs outside the support add exact zeros. Because lists are in
-//! index order and those zeros change no sum, the sums are the same whichever step the lists
-//! were built at (a restart rebuilds them at once) and for any thread count. Lists have a fixed
-//! stride; when a particle has more candidates than the stride, the stride grows and the search
-//! runs again.
+//! inside the support is still in the lists; the passes draw from them the candidates within
+//! the support and a thin margin (`passes::Pairs`), whose pairs outside the support add exact
+//! zeros. Because lists are in index order and those zeros change no sum, the sums are the same
+//! whichever step the lists were built at (a restart rebuilds them at once) and for any thread
+//! count. Lists have a fixed stride; when a particle has more candidates than the stride, the
+//! stride grows and the search runs again.
 
 use crate::kernel::SUPPORT;
 use rayon::prelude::*;

@@ -9,19 +9,13 @@
 
 mod bits;
 
-use bits::{k2000, state_bits};
+use bits::{k2000, state_bits, stepped};
 use rcsph_exchange::ParticleSet;
 use rcsph_solve::passes::Code;
-use rcsph_solve::run::Solver;
 
 /// The state after `steps` steps with `code`, as bits.
 fn run(set: &ParticleSet, code: Code, steps: u64) -> Vec<u64> {
-    let mut s = Solver::new(set, set.scene.clone()).unwrap();
-    s.set_pass_code(code);
-    for _ in 0..steps {
-        s.step();
-    }
-    state_bits(&s)
+    state_bits(&stepped(set, |s| s.set_pass_code(code), steps))
 }
 
 /// Each lanes code against the scalar passes (a code the CPU lacks runs the scalar passes).

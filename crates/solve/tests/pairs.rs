@@ -9,7 +9,7 @@
 
 mod bits;
 
-use bits::{k2000, state_bits};
+use bits::{k2000, state_bits, stepped};
 use rcsph_exchange::ParticleSet;
 use rcsph_solve::run::Solver;
 
@@ -17,13 +17,12 @@ use rcsph_solve::run::Solver;
 /// default), as bits with the count of neighbours inside the support, and how many times the
 /// pairs were selected.
 fn run(set: &ParticleSet, margin: Option<f64>, steps: u64) -> (Vec<u64>, u64) {
-    let mut s = Solver::new(set, set.scene.clone()).unwrap();
-    if let Some(m) = margin {
-        s.set_pair_margin(m);
-    }
-    for _ in 0..steps {
-        s.step();
-    }
+    let knob = |s: &mut Solver| {
+        if let Some(m) = margin {
+            s.set_pair_margin(m);
+        }
+    };
+    let s = stepped(set, knob, steps);
     let mut bits = state_bits(&s);
     bits.push(s.neighbour_pairs());
     (bits, s.pair_selections())

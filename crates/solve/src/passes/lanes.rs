@@ -278,7 +278,7 @@ pub fn rates<const XSPH: bool, const VOL: bool>(
     out: Rates,
     psi: f64,
     tags: &[Tag],
-    pairs: &mut Pairs,
+    pairs: &Pairs,
     wide: bool,
 ) {
     assert!(if wide { wide_available() } else { available() });
@@ -338,123 +338,123 @@ macro_rules! blocks {
         mod $module {
             use super::*;
 
-        /// Pass 1's sums of one block, per lane `[drho sum, L (9), average-velocity sum (3)]`,
-        /// and per lane the number of its pairs inside their support.
-        #[target_feature(enable = $feat)]
-        #[allow(clippy::too_many_arguments)]
-        pub(super) unsafe fn rates_block<const VOL: bool>(
-            e: &Ext,
-            first: usize,
-            m: usize,
-            n: &[usize; LANES],
-            pj: &[u32],
-            stride: usize,
-            smooth: bool,
-        ) -> ([[f64; 13]; LANES], [i64; LANES]) {
-            let me = own(first, m);
-            let pi = each!(3, k => gather(e.pos, &me, k));
-            let vi = each!(3, k => gather(e.vel, &me, k));
-            let hi = gather1(e.h, &me);
-            let inv_hi = div(splat(1.0), hi);
-            let mut acc = [splat(0.0); 13];
-            // Per lane minus the number of pairs inside (a set mask is -1 as an integer).
-            let mut inside = _mm256_setzero_si256();
-            // Every lane is active below the shortest list (a short last block has none such).
-            let full = if m == LANES {
-                n.iter().copied().min().unwrap_or(0)
-            } else {
-                0
-            };
-            let longest = n.iter().copied().max().unwrap_or(0);
-            let all = splat(f64::from_bits(u64::MAX));
-            // Below `full`, no lane test and no bounds test per lane: `k < n[l] <= stride`.
-            for k in 0..full {
-                let j: [usize; LANES] =
-                    std::array::from_fn(|l| *pj.get_unchecked(l * stride + k) as usize);
-                let kept =
-                    rates_pair::<VOL, false>(e, &pi, &vi, [hi, inv_hi], &j, all, smooth, &mut acc);
-                inside = _mm256_add_epi64(inside, _mm256_castpd_si256(kept));
-            }
-            for k in full..longest {
-                let mask = active(n, k);
-                let j: [usize; LANES] = std::array::from_fn(|l| {
-                    if k < n[l] {
-                        pj[l * stride + k] as usize
-                    } else {
-                        me[l]
-                    }
-                });
-                let kept =
-                    rates_pair::<VOL, true>(e, &pi, &vi, [hi, inv_hi], &j, mask, smooth, &mut acc);
-                inside = _mm256_add_epi64(inside, _mm256_castpd_si256(_mm256_and_pd(mask, kept)));
-            }
-            let mut minus = [0i64; LANES];
-            _mm256_storeu_si256(minus.as_mut_ptr() as *mut __m256i, inside);
-            (transpose(&acc), minus.map(|c| -c))
-        }
-
-        /// Pass 2's sums of one block, per lane `[acceleration (3), viscous power sum,
-        /// artificial-stress acceleration (3)]`.
-        #[target_feature(enable = $feat)]
-        #[allow(clippy::too_many_arguments)]
-        pub(super) unsafe fn acc_block<const AS: bool, const VOL: bool>(
-            pairs: &Pairs,
-            stride: usize,
-            e: &Ext,
-            m: ForceModel,
-            w_dx: f64,
-            n_exp: f64,
-            first: usize,
-            lanes: usize,
-            n: &[usize; LANES],
-        ) -> [[f64; 7]; LANES] {
-            let me = own(first, lanes);
-            let o = Own {
-                pos: each!(3, k => gather(e.pos, &me, k)),
-                vel: each!(3, k => gather(e.vel, &me, k)),
-                h: gather1(e.h, &me),
-                inv_h: div(splat(1.0), gather1(e.h, &me)),
-                sfac: each!(6, k => gather(e.sfac, &me, k)),
-                c: gather1(e.c, &me),
-                rho: gather1(e.rho, &me),
-                irho: if VOL {
-                    gather1(e.irho, &me)
+            /// Pass 1's sums of one block, per lane `[drho sum, L (9), average-velocity sum (3)]`,
+            /// and per lane the number of its pairs inside their support.
+            #[target_feature(enable = $feat)]
+            #[allow(clippy::too_many_arguments)]
+            pub(super) unsafe fn rates_block<const VOL: bool>(
+                e: &Ext,
+                first: usize,
+                m: usize,
+                n: &[usize; LANES],
+                pj: &[u32],
+                stride: usize,
+                smooth: bool,
+            ) -> ([[f64; 13]; LANES], [i64; LANES]) {
+                let me = own(first, m);
+                let pi = each!(3, k => gather(e.pos, &me, k));
+                let vi = each!(3, k => gather(e.vel, &me, k));
+                let hi = gather1(e.h, &me);
+                let inv_hi = div(splat(1.0), hi);
+                let mut acc = [splat(0.0); 13];
+                // Per lane minus the number of pairs inside (a set mask is -1 as an integer).
+                let mut inside = _mm256_setzero_si256();
+                // Every lane is active below the shortest list (a short last block has none such).
+                let full = if m == LANES {
+                    n.iter().copied().min().unwrap_or(0)
                 } else {
-                    splat(1.0)
-                },
-                rs: if AS {
-                    each!(6, k => gather(e.rs, &me, k))
-                } else {
-                    [splat(0.0); 6]
-                },
-            };
-            let mut acc = [splat(0.0); 7];
-            let full = if lanes == LANES {
-                n.iter().copied().min().unwrap_or(0)
-            } else {
-                0
-            };
-            let longest = n.iter().copied().max().unwrap_or(0);
-            let all = splat(f64::from_bits(u64::MAX));
-            let base: [usize; LANES] = std::array::from_fn(|l| (first + l) * stride);
-            // SAFETY (both loops): particle i has `n[i] <= stride` pairs from `i * stride`.
-            for k in 0..full {
-                let j: [usize; LANES] =
-                    std::array::from_fn(|l| *pairs.j.get_unchecked(base[l] + k) as usize);
-                acc_pair::<AS, VOL, false>(e, &o, &m, w_dx, n_exp, &j, all, &mut acc);
-            }
-            for k in full..longest {
-                let mask = active(n, k);
-                let mut j = me;
-                for l in 0..LANES {
-                    if k < n[l] {
-                        j[l] = *pairs.j.get_unchecked(base[l] + k) as usize;
-                    }
+                    0
+                };
+                let longest = n.iter().copied().max().unwrap_or(0);
+                let all = splat(f64::from_bits(u64::MAX));
+                // Below `full`, no lane test and no bounds test per lane: `k < n[l] <= stride`.
+                for k in 0..full {
+                    let j: [usize; LANES] =
+                        std::array::from_fn(|l| *pj.get_unchecked(l * stride + k) as usize);
+                    let h = [hi, inv_hi];
+                    let kept = rates_pair::<VOL, false>(e, &pi, &vi, h, &j, all, smooth, &mut acc);
+                    inside = _mm256_add_epi64(inside, _mm256_castpd_si256(kept));
                 }
-                acc_pair::<AS, VOL, true>(e, &o, &m, w_dx, n_exp, &j, mask, &mut acc);
+                for k in full..longest {
+                    let mask = active(n, k);
+                    let j: [usize; LANES] = std::array::from_fn(|l| {
+                        if k < n[l] {
+                            pj[l * stride + k] as usize
+                        } else {
+                            me[l]
+                        }
+                    });
+                    let h = [hi, inv_hi];
+                    let kept = rates_pair::<VOL, true>(e, &pi, &vi, h, &j, mask, smooth, &mut acc);
+                    let counted = _mm256_castpd_si256(_mm256_and_pd(mask, kept));
+                    inside = _mm256_add_epi64(inside, counted);
+                }
+                let mut minus = [0i64; LANES];
+                _mm256_storeu_si256(minus.as_mut_ptr() as *mut __m256i, inside);
+                (transpose(&acc), minus.map(|c| -c))
             }
-            transpose(&acc)
-        }
+
+            /// Pass 2's sums of one block, per lane `[acceleration (3), viscous power sum,
+            /// artificial-stress acceleration (3)]`.
+            #[target_feature(enable = $feat)]
+            #[allow(clippy::too_many_arguments)]
+            pub(super) unsafe fn acc_block<const AS: bool, const VOL: bool>(
+                pairs: &Pairs,
+                e: &Ext,
+                m: ForceModel,
+                w_dx: f64,
+                n_exp: f64,
+                first: usize,
+                lanes: usize,
+                n: &[usize; LANES],
+            ) -> [[f64; 7]; LANES] {
+                let me = own(first, lanes);
+                let o = Own {
+                    pos: each!(3, k => gather(e.pos, &me, k)),
+                    vel: each!(3, k => gather(e.vel, &me, k)),
+                    h: gather1(e.h, &me),
+                    inv_h: div(splat(1.0), gather1(e.h, &me)),
+                    sfac: each!(6, k => gather(e.sfac, &me, k)),
+                    c: gather1(e.c, &me),
+                    rho: gather1(e.rho, &me),
+                    irho: if VOL {
+                        gather1(e.irho, &me)
+                    } else {
+                        splat(1.0)
+                    },
+                    rs: if AS {
+                        each!(6, k => gather(e.rs, &me, k))
+                    } else {
+                        [splat(0.0); 6]
+                    },
+                };
+                let mut acc = [splat(0.0); 7];
+                let full = if lanes == LANES {
+                    n.iter().copied().min().unwrap_or(0)
+                } else {
+                    0
+                };
+                let longest = n.iter().copied().max().unwrap_or(0);
+                let all = splat(f64::from_bits(u64::MAX));
+                let base: [usize; LANES] = std::array::from_fn(|l| (first + l) * pairs.stride);
+                // SAFETY (both loops): particle i has `n[i] <= stride` pairs from `i * stride`.
+                for k in 0..full {
+                    let j: [usize; LANES] =
+                        std::array::from_fn(|l| *pairs.j.get_unchecked(base[l] + k) as usize);
+                    acc_pair::<AS, VOL, false>(e, &o, &m, w_dx, n_exp, &j, all, &mut acc);
+                }
+                for k in full..longest {
+                    let mask = active(n, k);
+                    let mut j = me;
+                    for l in 0..LANES {
+                        if k < n[l] {
+                            j[l] = *pairs.j.get_unchecked(base[l] + k) as usize;
+                        }
+                    }
+                    acc_pair::<AS, VOL, true>(e, &o, &m, w_dx, n_exp, &j, mask, &mut acc);
+                }
+                transpose(&acc)
+            }
         }
     };
 }
@@ -543,7 +543,6 @@ pub fn accelerations<const AS: bool, const VOL: bool>(
     } else {
         avx2::acc_block::<AS, VOL>
     };
-    let stride = pairs.stride;
     acc.par_chunks_mut(LANES)
         .zip(visc.par_chunks_mut(LANES))
         .enumerate()
@@ -559,7 +558,7 @@ pub fn accelerations<const AS: bool, const VOL: bool>(
                 }
             });
             // SAFETY: the block's CPU features were checked above.
-            let sums = unsafe { block(pairs, stride, e, m, w_dx, n_exp, first, lanes, &n) };
+            let sums = unsafe { block(pairs, e, m, w_dx, n_exp, first, lanes, &n) };
             for l in 0..lanes {
                 let i = first + l;
                 let [a0, a1, a2, power, r0, r1, r2] = sums[l];

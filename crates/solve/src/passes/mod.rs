@@ -286,7 +286,7 @@ fn rates_impl<const XSPH: bool, const CORR: bool, const VOL: bool>(
     out: Rates,
     psi: f64,
     tags: &[Tag],
-    pairs: &mut Pairs,
+    pairs: &Pairs,
 ) {
     out.drho
         .par_iter_mut()

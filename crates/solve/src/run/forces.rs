@@ -2,10 +2,11 @@
 //! (rates), the material update with erosion, pass 2 (forces), contact and gravity; and the sums
 //! of its per-particle powers and forces.
 //!
-//! Everything over the particles runs in parallel, the copies of the particle arrays for the
-//! ghosts included (serial, they were about 2 % of a 2-thread step and held back the scaling).
-//! The sums stay serial chains in particle order, the same bits for any thread count, and run
-//! side by side instead.
+//! The loops over the particles run in parallel, the copies of the particle arrays that the
+//! ghosts are appended to included (serial, they were about 2 % of a 2-thread step and held back
+//! the scaling); the ghosts' own entries are `Mirrors`' serial loops over the ghosts. The sums
+//! stay serial chains in particle order, the same bits for any thread count, and run side by
+//! side instead.
 
 use super::*;
 
@@ -78,15 +79,14 @@ impl Solver {
             // step after the one it eroded in, as its smoothing length); both particles of a
             // pair see the same groups, so the springs stay antisymmetric. The ghosts of a bar
             // are that bar's.
-            ws.hg_group.clear();
-            ws.hg_group
-                .extend(self.d.hg_group.iter().zip(&st.flags).map(|(&g, &f)| {
-                    if f & flag::ERODED != 0 {
-                        0
-                    } else {
-                        g
-                    }
-                }));
+            let (groups, flags) = (&self.d.hg_group, &st.flags);
+            fill_with(&mut ws.hg_group, n, |i| {
+                if flags[i] & flag::ERODED != 0 {
+                    0
+                } else {
+                    groups[i]
+                }
+            });
             self.mirrors.extend_scalar(&mut ws.hg_group);
         }
         if hourglass && rebuild {
@@ -282,10 +282,7 @@ impl Solver {
             }
         }
         // The density and stress factors of the ghosts follow their sources.
-        ws.rho[..n]
-            .par_chunks_mut(CHUNK)
-            .zip(st.rho.par_chunks(CHUNK))
-            .for_each(|(d, s)| d.copy_from_slice(s));
+        par_copy(&mut ws.rho[..n], &st.rho);
         self.mirrors.refresh_scalar(&mut ws.rho, n);
         self.mirrors.refresh_sym(&mut ws.sfac, n);
         if volume {
@@ -466,6 +463,11 @@ const CHUNK: usize = 8192;
 fn fill<T: Copy + Default + Send + Sync>(dst: &mut Vec<T>, src: &[T]) {
     dst.truncate(src.len());
     dst.resize(src.len(), T::default());
+    par_copy(dst, src);
+}
+
+/// `dst.copy_from_slice(src)`, in parallel chunks.
+fn par_copy<T: Copy + Send + Sync>(dst: &mut [T], src: &[T]) {
     dst.par_chunks_mut(CHUNK)
         .zip(src.par_chunks(CHUNK))
         .for_each(|(d, s)| d.copy_from_slice(s));

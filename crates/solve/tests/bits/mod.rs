@@ -1,6 +1,6 @@
 //! For the tests that compare two ways of computing the same step bit for bit (`lanes.rs`,
-//! `pairs.rs`): the K2000 beam at 25 mm built by rcsph-prep from the bundled scene, and every
-//! state array of a solver as bits.
+//! `pairs.rs`): the K2000 beam at 25 mm built by rcsph-prep from the bundled scene, a solver
+//! with one knob set and stepped, and every state array of a solver as bits.
 
 use rcsph_exchange::{ParticleSet, Scene};
 use rcsph_solve::run::Solver;
@@ -15,6 +15,17 @@ pub fn k2000(sets: &[&str]) -> ParticleSet {
     rcsph_prep::prepare(&scene, &path.display().to_string())
         .unwrap_or_else(|e| panic!("{e}"))
         .set
+}
+
+/// A solver of `set`, set up by `knob` (the passes' code, the pairs' margin) and stepped `steps`
+/// times.
+pub fn stepped(set: &ParticleSet, knob: impl FnOnce(&mut Solver), steps: u64) -> Solver {
+    let mut s = Solver::new(set, set.scene.clone()).unwrap();
+    knob(&mut s);
+    for _ in 0..steps {
+        s.step();
+    }
+    s
 }
 
 /// Positions, velocities, accelerations, average velocities, stresses, strains, densities,
