@@ -9,7 +9,7 @@
 
 mod bits;
 
-use bits::{k2000, state_bits, stepped};
+use bits::{differing, k2000, state_bits, stepped};
 use rcsph_exchange::ParticleSet;
 use rcsph_solve::passes::Code;
 
@@ -24,8 +24,7 @@ fn same_bits(sets: &[&str], steps: u64) {
     let scalar = run(&set, Code::Scalar, steps);
     for code in [Code::Avx2, Code::Avx512Vl] {
         let lanes = run(&set, code, steps);
-        assert_eq!(scalar.len(), lanes.len());
-        let differ = scalar.iter().zip(&lanes).filter(|(a, b)| a != b).count();
+        let differ = differing(&scalar, &lanes);
         println!(
             "{sets:?}: {} values after {steps} steps, {differ} differ ({} against scalar)",
             scalar.len(),

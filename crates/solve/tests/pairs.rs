@@ -9,7 +9,7 @@
 
 mod bits;
 
-use bits::{k2000, state_bits, stepped};
+use bits::{differing, k2000, state_bits, stepped};
 use rcsph_exchange::ParticleSet;
 use rcsph_solve::run::Solver;
 
@@ -42,7 +42,7 @@ fn margins_change_nothing(sets: &[&str], steps: u64) {
     assert!(every >= steps, "{every} selections in {steps} steps");
     assert!(kept <= steps / 4, "{kept} selections in {steps} steps");
     for (name, other) in [("default", &default), ("whole skin", &wide)] {
-        let differ = exact.iter().zip(other).filter(|(a, b)| a != b).count();
+        let differ = differing(&exact, other);
         assert_eq!(differ, 0, "{differ} values differ with the {name} margin");
     }
 }

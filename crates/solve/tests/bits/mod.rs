@@ -49,3 +49,10 @@ pub fn state_bits(s: &Solver) -> Vec<u64> {
     bits.push(s.energy.error().to_bits());
     bits
 }
+
+/// How many values of two states differ; the states must be of one set (equal lengths), so that
+/// no value goes uncompared.
+pub fn differing(a: &[u64], b: &[u64]) -> usize {
+    assert_eq!(a.len(), b.len(), "states of different sets");
+    a.iter().zip(b).filter(|(x, y)| x != y).count()
+}
