@@ -16,7 +16,9 @@
 //!
 //! Each row gives the mean step (the throughput and the first scaling column), then the fastest
 //! and the median of its timed steps and the fastest step's scaling: the host's noise only adds
-//! time, so the fastest step of a run is the least disturbed figure of the code's speed.
+//! time, so the fastest step of a run is the least disturbed figure of the code's speed. The last
+//! two columns split the mean step: the two neighbour passes with the material update between
+//! them (`Solver::pass_seconds`), and the rest of the step.
 
 #[path = "../tests/common/mod.rs"]
 mod common;
@@ -80,7 +82,7 @@ fn main() {
     let margin_name = |m: &Option<f64>| m.map_or("default".to_string(), |m| format!("{m}"));
     println!("elastic block: {n} particles ({edge}^3), eta 1.3, stress form {form}, {steps} timed steps after 2 warm-up steps");
     println!(
-        "{:>7} {:>14} {:>16} {:>20} {:>11} {:>8} {:>10} {:>8} {:>9} {:>9} {:>9} {:>8}",
+        "{:>7} {:>14} {:>16} {:>20} {:>11} {:>8} {:>10} {:>8} {:>9} {:>9} {:>9} {:>8} {:>9} {:>9}",
         "threads",
         "s/step",
         "particle-steps/s",
@@ -92,7 +94,9 @@ fn main() {
         "passes",
         "fastest",
         "median",
-        "scaling"
+        "scaling",
+        "passes",
+        "rest"
     );
     // `RCSPH_BENCH_MODES` = `reused`, `fresh` or `both` (default): which of the two to run, so
     // that a profile of one is not mixed with the other.
@@ -139,7 +143,10 @@ fn main() {
                         s
                     })
                     .collect();
-                let before: Vec<u64> = solvers.iter().map(|s| s.pair_selections()).collect();
+                let before: Vec<(u64, f64)> = solvers
+                    .iter()
+                    .map(|s| (s.pair_selections(), s.pass_seconds()))
+                    .collect();
                 let mut wall = vec![Vec::with_capacity(steps as usize); solvers.len()];
                 for _ in 0..steps {
                     for (s, w) in solvers.iter_mut().zip(&mut wall) {
@@ -155,29 +162,32 @@ fn main() {
                     .iter()
                     .zip(wall)
                     .zip(before)
-                    .map(|((s, mut w), b)| {
+                    .map(|((s, mut w), (selections, passes))| {
                         let mean = w.iter().sum::<f64>() / w.len() as f64;
+                        let passes = (s.pass_seconds() - passes) / w.len() as f64;
                         w.sort_by(f64::total_cmp);
                         (
-                            [mean, w[0], w[w.len() / 2]],
+                            [mean, w[0], w[w.len() / 2], passes],
                             s.neighbour_pairs() as f64 / n as f64,
-                            s.pair_selections() - b,
+                            s.pair_selections() - selections,
                         )
                     })
                     .collect::<Vec<_>>()
             });
-            for (k, ([per_step, fastest, median], nbrs, selections)) in rows.into_iter().enumerate()
+            for (k, ([per_step, fastest, median, passes], nbrs, selections)) in
+                rows.into_iter().enumerate()
             {
                 let ps = n as f64 / per_step;
                 // Both passes visit every ordered pair once.
                 let pairs = 2.0 * nbrs * n as f64 / per_step;
                 let scaling = base[k].map_or(1.0, |b: [f64; 3]| b[0] / per_step);
                 let fastest_scaling = base[k].map_or(1.0, |b| b[1] / fastest);
+                let rest = per_step - passes;
                 base[k].get_or_insert([per_step, fastest, median]);
                 let (code, m) = &variants[k];
                 let (m, code) = (margin_name(m), code.ran(false, false));
                 println!(
-                    "{threads:>7} {per_step:>14.4} {ps:>16.3e} {pairs:>20.3e} {nbrs:>11.1} {scaling:>8.2} {selections:>10} {m:>8} {code:>9} {fastest:>9.4} {median:>9.4} {fastest_scaling:>8.2}"
+                    "{threads:>7} {per_step:>14.4} {ps:>16.3e} {pairs:>20.3e} {nbrs:>11.1} {scaling:>8.2} {selections:>10} {m:>8} {code:>9} {fastest:>9.4} {median:>9.4} {fastest_scaling:>8.2} {passes:>9.4} {rest:>9.5}"
                 );
             }
         }

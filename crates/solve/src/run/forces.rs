@@ -108,6 +108,7 @@ impl Solver {
         }
 
         // Pass 1: rates.
+        let passes_started = Instant::now();
         ws.drho.resize(n, 0.0);
         ws.lgrad.resize(n, [0.0; 9]);
         ws.sfac.resize(n_ext, [0.0; 6]);
@@ -334,6 +335,8 @@ impl Solver {
                 passes::bar_hourglass(&ws.pairs, &e, &hg, &mut st.acc, &mut ws.visc);
             }
         }
+
+        self.pass_seconds += passes_started.elapsed().as_secs_f64();
 
         // Contact and gravity.
         ws.contact.resize(n, ParticleContact::default());

@@ -248,6 +248,9 @@ pub struct Solver {
     zbal: ZBalance,
     /// Ordered neighbour pairs summed over the steps of this session.
     pairs: u64,
+    /// Wall seconds in the two neighbour passes and the material update between them, summed
+    /// over this session: the bench splits a step with it (docs/performance.md).
+    pass_seconds: f64,
     /// The code of the neighbour passes.
     code: passes::Code,
 }

@@ -217,6 +217,7 @@ impl Solver {
             last: Totals::default(),
             zbal: ZBalance::default(),
             pairs: 0,
+            pass_seconds: 0.0,
             code: passes::Code::fastest(),
         })
     }
@@ -244,6 +245,12 @@ impl Solver {
     }
 
     /// Ordered neighbour pairs (inside the support) of the last force evaluation.
+    /// Wall seconds spent from pass 1 to the end of pass 2 (the material update between them
+    /// included), summed over the steps of this session.
+    pub fn pass_seconds(&self) -> f64 {
+        self.pass_seconds
+    }
+
     pub fn neighbour_pairs(&self) -> u64 {
         self.ws.count.iter().map(|&c| c as u64).sum()
     }
