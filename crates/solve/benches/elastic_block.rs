@@ -20,6 +20,7 @@
 //! two columns split the mean step: the two neighbour passes with the material update between
 //! them (`Solver::pass_seconds`), and the rest of the step.
 
+mod block;
 #[path = "../tests/common/mod.rs"]
 mod common;
 
@@ -28,41 +29,11 @@ use rcsph_solve::passes::Code;
 use rcsph_solve::run::Solver;
 use std::time::Instant;
 
-const SCENE: &str = r#"
-[model]
-average_velocity = false
-[numerics]
-dx = 0.01
-eta = 1.3
-gravity = [0.0, 0.0, 0.0]
-[materials.concrete]
-model = "elastic"
-density = 2350.0
-youngs_modulus = 20.5e9
-poisson_ratio = 0.17
-"#;
-
 fn main() {
     let edge: usize = env("RCSPH_BENCH_N", 46);
     let steps: u64 = env("RCSPH_BENCH_STEPS", 20);
-    let dx = 0.01;
-    let side = edge as f64 * dx;
     let form = std::env::var("RCSPH_BENCH_FORM").unwrap_or_else(|_| "volume".into());
-    let text = SCENE.replace(
-        "[numerics]\n",
-        &format!("[numerics]\nstress_form = \"{form}\"\n"),
-    );
-    let sc = scene(&text);
-    // A smooth velocity field so that every term (viscosity included) is active.
-    let set = particle_set(
-        sc.clone(),
-        vec![
-            Part::new(lattice([0.0; 3], [side, side, side], dx), "concrete").velocity(move |p| {
-                let s = |x: f64| (std::f64::consts::PI * x / side).sin();
-                [0.5 * s(p[1]), -0.5 * s(p[2]), 0.5 * s(p[0])]
-            }),
-        ],
-    );
+    let (sc, set) = block::block(edge, &form);
     let n = set.len();
     let margins = list("RCSPH_BENCH_MARGIN", "default", |m| match m {
         "default" => None,
