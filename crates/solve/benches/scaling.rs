@@ -2,9 +2,9 @@
 //! at the same moment. The host's speed drifts by tens of percent within minutes (see
 //! docs/performance.md), so a 1-thread run and a 2-thread run minutes apart compare two hosts. Here
 //! one process holds a 1-thread and a 2-thread solver of the block of `elastic_block` and, in
-//! every round, steps each once and runs two control loops at each thread count:
+//! every round, steps each once and runs four control loops at each thread count:
 //! - `compute`: a chain of dependent square roots per particle, all in registers, split over the
-//!   particles as the passes are: it scales by exactly 2 on two cores of their own, so its ratio
+//!   particles as the passes are: it would scale by 2 on two cores of their own, so its ratio
 //!   is the host's ceiling for compute-bound work that round;
 //! - `lanes`: 16 independent multiply-add chains per block of particles, in registers: bound by
 //!   the core's floating-point units' throughput, which a host's second hardware thread on the
@@ -21,15 +21,16 @@
 //!
 //! Between any two timed pieces the process sleeps (`RCSPH_BENCH_GAP_MS`, 20 ms by default) so
 //! that the idle pool's threads have gone to sleep and do not spin on the cores the timed piece
-//! needs (without the gap, an earlier try of this protocol measured the pools' interference).
-//! The order within a round alternates between rounds. Each round gives three ratios (1-thread
-//! time over 2-thread time); the bench prints their medians and ranges and the median of the
-//! solver's ratio over the compute ratio of its round, the share of the host's ceiling the code
-//! reaches. At the end the two solvers' positions must agree bit for bit.
+//! needs (with no gap, a prototype's 1-thread steps were slowed by the other pool's threads; the
+//! 10:58 and 14:50 entries of docs/performance.md). The order within a round alternates between
+//! rounds. Each round gives five ratios (1-thread time over 2-thread time); the bench prints
+//! their medians and ranges and the median of the solver's ratio over the compute ratio of its
+//! round, the share of the host's ceiling the code reaches. At the end the two solvers'
+//! positions must agree bit for bit.
 //!
 //! `cargo bench -p rcsph-solve --bench scaling` (env `RCSPH_BENCH_N` = particles per edge,
 //! `RCSPH_BENCH_STEPS` = rounds, `RCSPH_BENCH_GAP_MS`, `RCSPH_BENCH_ROUNDS_PRINTED` = `all` to
-//! print every round).
+//! print every round, `RCSPH_BENCH_CONTROLS` = `0` to time the steps alone).
 
 mod block;
 #[path = "../tests/common/mod.rs"]
