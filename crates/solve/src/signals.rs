@@ -1,5 +1,7 @@
-//! SIGINT and SIGTERM ask the run to stop at the end of the current step, write a checkpoint and
-//! exit cleanly.
+//! SIGINT, SIGTERM and SIGHUP ask the run to stop at the end of the current step, write a
+//! checkpoint and exit cleanly. SIGHUP is caught because a closed terminal or a dropped remote
+//! session sends it, and by default it kills the process without a checkpoint; a run started
+//! under `nohup` (SIGHUP ignored) keeps ignoring it and runs on.
 //!
 //! Why plain `libc::signal`: neither `ctrlc` nor `signal-hook` is among the project's vendored
 //! dependencies, while `libc` already is (through other crates). The handler only stores the
@@ -16,16 +18,17 @@ extern "C" fn on_signal(sig: libc::c_int) {
 
 /// Installs the handlers (idempotent).
 pub fn install() {
-    // SAFETY: `on_signal` is async-signal-safe (a single atomic store).
+    let handler = on_signal as extern "C" fn(libc::c_int) as libc::sighandler_t;
+    // SAFETY: `on_signal` is async-signal-safe (a single atomic store); `sigaction` with a null
+    // new action only reads the current one into `old`, a zeroed plain C struct.
     unsafe {
-        libc::signal(
-            libc::SIGINT,
-            on_signal as extern "C" fn(libc::c_int) as libc::sighandler_t,
-        );
-        libc::signal(
-            libc::SIGTERM,
-            on_signal as extern "C" fn(libc::c_int) as libc::sighandler_t,
-        );
+        libc::signal(libc::SIGINT, handler);
+        libc::signal(libc::SIGTERM, handler);
+        let mut old: libc::sigaction = std::mem::zeroed();
+        let read = libc::sigaction(libc::SIGHUP, std::ptr::null(), &mut old);
+        if read != 0 || old.sa_sigaction != libc::SIG_IGN {
+            libc::signal(libc::SIGHUP, handler);
+        }
     }
 }
 
@@ -42,6 +45,7 @@ pub fn name(sig: i32) -> &'static str {
     match sig {
         libc::SIGINT => "SIGINT",
         libc::SIGTERM => "SIGTERM",
+        libc::SIGHUP => "SIGHUP",
         _ => "signal",
     }
 }

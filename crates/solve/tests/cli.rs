@@ -1,6 +1,7 @@
 //! The command line: bad input exits 2 with a message, restart, thread count and `--scalar`
-//! (the scalar neighbour passes instead of the AVX2 ones) give bit-identical results, the instability guard exits 3 and leaves a checkpoint that restarts, and SIGTERM
-//! writes a checkpoint and exits cleanly.
+//! (the scalar neighbour passes instead of the AVX2 ones) give bit-identical results, the
+//! instability guard exits 3 and leaves a checkpoint that restarts, and SIGTERM or SIGHUP writes
+//! a checkpoint and exits cleanly (SIGHUP ignored under `nohup`).
 
 mod common;
 use common::*;
@@ -310,17 +311,23 @@ fn instability_guard_exits_3_and_its_checkpoint_restarts() {
     assert!(o.status.success(), "{}", stderr(&o));
 }
 
-#[test]
-fn sigterm_writes_a_checkpoint_that_restarts() {
-    let dir = tempfile::tempdir().unwrap();
-    let set = write_set(dir.path());
-    let run = dir.path().join("run");
-    let child = Command::new(solver_bin())
-        .args([s(&set), "-o", s(&run), "--end-time", "10", "--quiet"])
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    // Wait until the run is stepping (its first checkpoint exists), then ask it to stop.
+/// Starts a long run (with SIGHUP ignored where `nohup`) and waits until it is stepping.
+fn stepping_run(run: &Path, set: &Path, nohup: bool) -> std::process::Child {
+    let mut cmd = Command::new(solver_bin());
+    cmd.args([s(set), "-o", s(run), "--end-time", "10", "--quiet"])
+        .stderr(std::process::Stdio::piped());
+    if nohup {
+        use std::os::unix::process::CommandExt;
+        // SAFETY: between fork and exec only `signal`, which is async-signal-safe.
+        unsafe {
+            cmd.pre_exec(|| {
+                libc::signal(libc::SIGHUP, libc::SIG_IGN);
+                Ok(())
+            });
+        }
+    }
+    let child = cmd.spawn().unwrap();
+    // Wait until the run is stepping (its first checkpoint exists).
     let start = std::time::Instant::now();
     while !run
         .join(rundir::CHECKPOINTS)
@@ -331,14 +338,21 @@ fn sigterm_writes_a_checkpoint_that_restarts() {
         std::thread::sleep(std::time::Duration::from_millis(20));
     }
     std::thread::sleep(std::time::Duration::from_millis(300));
-    unsafe { libc::kill(child.id() as i32, libc::SIGTERM) };
+    child
+}
+
+/// `sig` stops a stepping run with exit 130, a message naming the signal and `--restart`, and a
+/// checkpoint past step 0 that restarts.
+fn signal_writes_a_checkpoint_that_restarts(sig: i32, name: &str) {
+    let dir = tempfile::tempdir().unwrap();
+    let set = write_set(dir.path());
+    let run = dir.path().join("run");
+    let child = stepping_run(&run, &set, false);
+    unsafe { libc::kill(child.id() as i32, sig) };
     let o = child.wait_with_output().unwrap();
     let err = stderr(&o);
     assert_eq!(o.status.code(), Some(130), "{err}");
-    assert!(
-        err.contains("SIGTERM") && err.contains("--restart"),
-        "{err}"
-    );
+    assert!(err.contains(name) && err.contains("--restart"), "{err}");
     let ck = last_checkpoint(&run);
     let step: u64 = ck.file_stem().unwrap().to_str().unwrap()[5..]
         .parse()
@@ -346,6 +360,36 @@ fn sigterm_writes_a_checkpoint_that_restarts() {
     assert!(step > 0);
     let o = solve(&["--restart", s(&ck), "--end-time", "1e-5"]);
     assert!(o.status.success(), "{}", stderr(&o));
+}
+
+#[test]
+fn sigterm_writes_a_checkpoint_that_restarts() {
+    signal_writes_a_checkpoint_that_restarts(libc::SIGTERM, "SIGTERM");
+}
+
+/// A closed terminal sends SIGHUP, whose default action would kill the run without a checkpoint.
+#[test]
+fn sighup_writes_a_checkpoint_that_restarts() {
+    signal_writes_a_checkpoint_that_restarts(libc::SIGHUP, "SIGHUP");
+}
+
+/// Under `nohup` SIGHUP stays ignored: the run is still stepping a second after it, and stops
+/// on SIGTERM as usual.
+#[test]
+fn sighup_under_nohup_is_ignored() {
+    let dir = tempfile::tempdir().unwrap();
+    let set = write_set(dir.path());
+    let run = dir.path().join("run");
+    let mut child = stepping_run(&run, &set, true);
+    unsafe { libc::kill(child.id() as i32, libc::SIGHUP) };
+    std::thread::sleep(std::time::Duration::from_secs(1));
+    assert!(
+        child.try_wait().unwrap().is_none(),
+        "the run stopped on an ignored SIGHUP"
+    );
+    unsafe { libc::kill(child.id() as i32, libc::SIGTERM) };
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
 }
 
 /// `--set output.frame_every=...` on a restart applies from the restart on: the next frame is one

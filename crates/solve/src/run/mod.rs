@@ -56,7 +56,7 @@ pub enum RunError {
     /// A non-finite value or an energy error beyond the limit (exit 3).
     #[error("{0}")]
     Unstable(String),
-    /// SIGINT or SIGTERM; a checkpoint was written (exit 130).
+    /// SIGINT, SIGTERM or SIGHUP; a checkpoint was written (exit 130).
     #[error("{0}")]
     Interrupted(String),
     /// Cannot write the run directory (exit 1).
