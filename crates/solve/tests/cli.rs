@@ -311,20 +311,21 @@ fn instability_guard_exits_3_and_its_checkpoint_restarts() {
     assert!(o.status.success(), "{}", stderr(&o));
 }
 
-/// Starts a long run (with SIGHUP ignored where `nohup`) and waits until it is stepping.
+/// Starts a long run, SIGHUP ignored where `nohup` and at its default otherwise (whatever the
+/// test's own disposition: a suite started under `nohup` passes SIG_IGN on), and waits until it
+/// is stepping.
 fn stepping_run(run: &Path, set: &Path, nohup: bool) -> std::process::Child {
+    use std::os::unix::process::CommandExt;
     let mut cmd = Command::new(solver_bin());
     cmd.args([s(set), "-o", s(run), "--end-time", "10", "--quiet"])
         .stderr(std::process::Stdio::piped());
-    if nohup {
-        use std::os::unix::process::CommandExt;
-        // SAFETY: between fork and exec only `signal`, which is async-signal-safe.
-        unsafe {
-            cmd.pre_exec(|| {
-                libc::signal(libc::SIGHUP, libc::SIG_IGN);
-                Ok(())
-            });
-        }
+    let disposition = if nohup { libc::SIG_IGN } else { libc::SIG_DFL };
+    // SAFETY: between fork and exec only `signal`, which is async-signal-safe.
+    unsafe {
+        cmd.pre_exec(move || {
+            libc::signal(libc::SIGHUP, disposition);
+            Ok(())
+        });
     }
     let child = cmd.spawn().unwrap();
     // Wait until the run is stepping (its first checkpoint exists).
@@ -349,7 +350,7 @@ fn signal_writes_a_checkpoint_that_restarts(sig: i32, name: &str) {
     let run = dir.path().join("run");
     let child = stepping_run(&run, &set, false);
     unsafe { libc::kill(child.id() as i32, sig) };
-    let o = child.wait_with_output().unwrap();
+    let o = stopped(child, name);
     let err = stderr(&o);
     assert_eq!(o.status.code(), Some(130), "{err}");
     assert!(err.contains(name) && err.contains("--restart"), "{err}");
@@ -388,8 +389,22 @@ fn sighup_under_nohup_is_ignored() {
         "the run stopped on an ignored SIGHUP"
     );
     unsafe { libc::kill(child.id() as i32, libc::SIGTERM) };
-    let o = child.wait_with_output().unwrap();
+    let o = stopped(child, "SIGTERM");
     assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
+}
+
+/// The output of a run asked to stop by `sig`, which must end within a minute (else it is
+/// killed and the test fails rather than hangs).
+fn stopped(mut child: std::process::Child, sig: &str) -> Output {
+    let start = std::time::Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if start.elapsed().as_secs() > 60 {
+            let _ = child.kill();
+            panic!("the run did not stop within 60 s of {sig}");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child.wait_with_output().unwrap()
 }
 
 /// `--set output.frame_every=...` on a restart applies from the restart on: the next frame is one
